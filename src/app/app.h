@@ -12,10 +12,12 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "config.h"
 #include "core.h"
 #include "io.h"
+#include "traffic.h"
 
 enum { BTW_EXIT_OK = 0, BTW_EXIT_FAILED = 1, BTW_EXIT_USAGE = 2 };
 
@@ -78,6 +80,11 @@ volatile sig_atomic_t *btw_app_stop_flag(void);
  * asked to stop (btw_fail_stopped), else btw_outdir_check(ctx, od) (od may
  * be NULL); 0 to go on. */
 int btw_app_poll(btw_ctx *ctx, btw_outdir *od);
+
+/* spacetime.csv (spacetime.c): the header, then one row per vehicle of a
+ * rule-step frame after the warm-up. */
+void btw_app_spacetime_header(FILE *st, const btw_traffic *t, const btw_traffic_config *tc);
+void btw_app_spacetime_rows(FILE *st, const btw_traffic_frame *f, double cell_m);
 
 int btw_cmd_traffic(int argc, char **argv);
 int btw_cmd_modes(int argc, char **argv);

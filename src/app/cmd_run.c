@@ -73,6 +73,8 @@ typedef struct run_job {
   int prescribed;
   btw_traffic_config tc;
   btw_traffic *traffic;
+  int space_time;            /* <traffic><output spaceTime>: write spacetime.csv */
+  FILE *spacetime;
   btw_prescribed *pv;
   int *pv_class;
   size_t n_pv;
@@ -269,6 +271,9 @@ static int setup_sumo(run_job *j) {
   const btw_cfg_node *tr = btw_cfg_child(btw_config_root(j->cfg), "traffic");
   int rc = btw_traffic_config_read(ctx, j->cfg, tr, &j->tc);
   if (rc) return rc;
+  const char *st = NULL;
+  if ((rc = btw_cfg_string(ctx, j->cfg, btw_cfg_child(tr, "output"), "spaceTime", "true", &st))) return rc;
+  j->space_time = !strcmp(st, "true") || !strcmp(st, "1");
   for (size_t c = 0; c < j->tc.n_classes; c++) {
     int idx;
     if ((rc = add_class(j, j->tc.class_vtype[c], tr, &idx))) return rc;
@@ -613,6 +618,8 @@ static int run_loop(run_job *j, double *t0_out, double *t_end_out) {
       run_rec_set_window(j->rec, t0 + j->settle, t_end);
     }
     if (isnan(t0)) continue;
+    /* the traffic as the run sees it, from the end of the warm-up to the end */
+    if (j->spacetime && f->at_rule_step && f->t_s <= t_end + 1e-9) btw_app_spacetime_rows(j->spacetime, f, j->tc.cell_m);
     double ready = btw_kin_ready_until(j->kin);
     if (!started && ready >= t0 - 1e-9) {
       if ((rc = start_solver(j, t0))) break;
@@ -697,6 +704,7 @@ static int setup(run_job *j) {
 #define RUN_S_WIND_PER_VEH_SUBSTEP 0.8e-6
 #define RUN_S_PER_VEH_STEP 3e-6
 #define RUN_BYTES_PER_CROSSING 330.0
+#define RUN_BYTES_PER_SPACETIME_ROW 26.0 /* as `btwsim traffic`'s */
 
 static int run_budget(run_job *j, const btw_cli *cli) {
   double veh, in_zone, road_s, cross_per_s;
@@ -722,6 +730,7 @@ static int run_budget(run_job *j, const btw_cli *cli) {
   double cols = 1 + (double)j->n_points * (5 + 2 * wind);
   double bytes = j->duration / (j->dt * (double)j->bridge_every) * (10 + 14 * cols) +
                  cross_per_s * (j->settle + j->duration) * RUN_BYTES_PER_CROSSING;
+  if (j->traffic && j->space_time) bytes += veh * (j->settle + j->duration) * RUN_BYTES_PER_SPACETIME_ROW;
   return btw_app_budget(j->ctx, cli, "run", seconds, bytes);
 }
 
@@ -751,6 +760,10 @@ static int make_recorder(run_job *j) {
     p.wind_at = wind_at;
   }
   p.t_record = INFINITY; /* run_rec_set_window once the start is known */
+  if (j->traffic && j->space_time) {
+    if (!(j->spacetime = btw_outdir_file(ctx, j->od, "spacetime.csv"))) return ctx->status;
+    btw_app_spacetime_header(j->spacetime, j->traffic, &j->tc);
+  }
   return run_rec_create(ctx, &p, j->od, &j->rec);
 }
 

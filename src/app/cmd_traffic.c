@@ -141,21 +141,7 @@ static int run_single(traffic_job *job) {
   fprintf(ts, "# road: %.1f m, %d cells x %d lanes; detector at %.1f m\n", btw_traffic_length_m(t),
           btw_traffic_cells(t), btw_traffic_lanes(t), detector_position(t));
   fprintf(ts, "t_s,%s\n", summary_columns);
-  if (st) {
-    fprintf(st, "# classes:");
-    for (size_t c = 0; c < btw_traffic_class_count(t); c++)
-      fprintf(st, " %zu=%s", c, btw_traffic_class_name(t, (int)c));
-    fprintf(st, "\n# edges:");
-    for (size_t k = 0; k < btw_traffic_edge_count(t); k++)
-      fprintf(st, " %s@%.2f", btw_traffic_edge_id(t, k), btw_traffic_edge_start_m(t, k));
-    fprintf(st, " end@%.2f\n", btw_traffic_length_m(t));
-    /* rule step r ends at SUMO time (r + 1) x 1 s: the first frame is the
-     * insertion step */
-    fprintf(st, "# warm-up: %ld rule steps, ending at t = %.0f s; cells of %g m, v_max %d cells/s\n",
-            btw_traffic_warmup_steps(t), (double)btw_traffic_warmup_steps(t) + 1.0, job->tc.cell_m,
-            job->tc.rule.v_max);
-    fprintf(st, "t_s,lane,cell,s_m,v_cells_per_s,vehicle,class,len_cells\n");
-  }
+  if (st) btw_app_spacetime_header(st, t, &job->tc);
   btw_traffic_stats interval, whole;
   btw_traffic_stats_init(&interval, t, detector_position(t));
   whole = interval;
@@ -171,11 +157,7 @@ static int run_single(traffic_job *job) {
     if (!f->at_rule_step || f->warming_up) continue;
     btw_traffic_stats_add(&interval, t, f);
     btw_traffic_stats_add(&whole, t, f);
-    if (st)
-      for (size_t i = 0; i < f->n; i++)
-        fprintf(st, "%.0f,%d,%ld,%.2f,%d,%d,%d,%d\n", f->t_s, f->lane[i],
-                (long)(f->s_m[i] / cell + 0.5) - 1, f->s_m[i], (int)(f->v_mps[i] / cell + 0.5),
-                f->id[i], f->vclass[i], f->len_cells[i]);
+    if (st) btw_app_spacetime_rows(st, f, cell);
     if (interval.steps == job->stats_interval) {
       char prefix[32];
       snprintf(prefix, sizeof prefix, "%.0f,", f->t_s);
