@@ -619,7 +619,7 @@ static int run_loop(run_job *j, double *t0_out, double *t_end_out) {
     }
     if (isnan(t0)) continue;
     /* the traffic as the run sees it, from the end of the warm-up to the end */
-    if (j->spacetime && f->at_rule_step && f->t_s <= t_end + 1e-9) btw_app_spacetime_rows(j->spacetime, f, j->tc.cell_m);
+    if (j->spacetime && f->at_rule_step && !f->warming_up && f->t_s <= t_end + 1e-9) btw_app_spacetime_rows(j->spacetime, f, j->tc.cell_m);
     double ready = btw_kin_ready_until(j->kin);
     if (!started && ready >= t0 - 1e-9) {
       if ((rc = start_solver(j, t0))) break;

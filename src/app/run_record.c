@@ -23,6 +23,7 @@ typedef struct rec_slot {
   int partial;
   double x_prev, t_prev;
   double t_enter, t_exit;
+  double x_enter, x_exit;    /* m on the deck: 0 and L for a whole crossing */
   int lane_in, lane_last, lane_changes;
   int iso_out, paper_out;  /* model output indices */
   btw_comfort *iso, *paper;
@@ -260,7 +261,7 @@ static int end_crossing(btw_ctx *ctx, run_recorder *r, rec_slot *rs, const btw_s
   band_text(rp.a_v, bp, sizeof bp);
   fprintf(r->crossings, "%d,%s,%d,%d,%d,%.3f,%.3f,%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%s,%s,%.5f,%.5f,%.5f,%.5f,%s,%.5f,%.4f,%.4f,%.1f,%.1f,%.1f,%d,%d\n",
           v->id, v->model->type_id, rs->lane_in, rs->lane_last, rs->lane_changes, rs->t_enter, rs->t_exit,
-          dur > 0 ? r->p.deck_length / dur : 0, v->model->outputs[rs->iso_out].name, ri.axis[0].a_w, ri.axis[1].a_w,
+          dur > 0 ? (rs->x_exit - rs->x_enter) / dur : 0, v->model->outputs[rs->iso_out].name, ri.axis[0].a_w, ri.axis[1].a_w,
           ri.axis[2].a_w, ri.a_v, mtvv, ri.vdv_total, bi, v->model->outputs[rs->paper_out].name, rp.axis[0].a_w,
           rp.axis[1].a_w, rp.axis[2].a_w, rp.a_v, bp, air, rs->max_ax, rs->max_ay, rs->max_wind[0], rs->max_wind[1],
           rs->max_wind[2], complete, ri.short_record);
@@ -327,17 +328,20 @@ int run_rec_sample(btw_ctx *ctx, run_recorder *r, const btw_solver *s) {
       rs->state = x > 0 ? 1 : 0; /* joined on the deck: that crossing is not whole */
       rs->partial = rs->state == 1;
       if (rs->state == 1 && (rc = start_crossing(ctx, r, rs, v, t))) return rc;
+      rs->x_enter = x;
       rs->x_prev = x, rs->t_prev = t;
     }
     if (rs->state == 0 && x >= 0 && x <= L) {
       double te = x > rs->x_prev ? rs->t_prev + (t - rs->t_prev) * (0 - rs->x_prev) / (x - rs->x_prev) : t;
       rs->partial = 0;
       if ((rc = start_crossing(ctx, r, rs, v, te))) return rc;
+      rs->x_enter = 0;
     }
     if (rs->state == 1) {
       if (x > L || !r->p.modal) {
         if (r->p.modal) {
           rs->t_exit = rs->t_prev + (t - rs->t_prev) * (L - rs->x_prev) / (x - rs->x_prev);
+          rs->x_exit = L;
           if ((rc = end_crossing(ctx, r, rs, v, !rs->partial))) return rc;
           rs->state = 2;
         }
@@ -444,6 +448,7 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
     rec_slot *rs = &r->slots[v->slot];
     if (rs->generation == v->generation && rs->state == 1 && r->p.modal) {
       rs->t_exit = btw_solver_time(s);
+      rs->x_exit = v->x_deck;
       rc = end_crossing(ctx, r, rs, v, 0);
       rs->state = 2;
     }

@@ -76,6 +76,22 @@ sys.exit(1 if missing or extra or len(want) < 5 else 0)
 PY
 pass "every crossing of the traffic has its row"
 
+# speeds are the distance actually run on the deck over its time (a vehicle
+# already on the deck at the start is not credited the whole deck)
+$PY - a/crossings.csv <<'PY' || die "a crossing's mean speed is above the rule's top speed (7.5 m x 5 cells/s)"
+import csv, sys
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#")))
+bad = [(r["vehicle"], r["mean_speed_ms"]) for r in rows if not 0 <= float(r["mean_speed_ms"]) <= 37.5 * 1.05]
+print("too fast:", bad) if bad else None
+sys.exit(1 if bad or not rows else 0)
+PY
+# the run's spacetime.csv is the traffic it rode: the traffic command's rows
+grep -v '^#' a/spacetime.csv | tail -n +2 | sort > a_st.txt
+grep -v '^#' tr/spacetime.csv | tail -n +2 | sort > tr_st.txt
+[ -s a_st.txt ] || die "the run wrote no spacetime rows"
+[ -z "$(comm -23 a_st.txt tr_st.txt | head -1)" ] || die "run's spacetime rows differ from the traffic's: $(comm -23 a_st.txt tr_st.txt | head -2)"
+pass "mean speeds within the top speed; the run's space-time data are the traffic's"
+
 # reproducible
 "$BTW" run ring.xml -o b --quiet 2>/dev/null || die "second run failed"
 cmp -s a/crossings.csv b/crossings.csv && cmp -s a/bridge.csv b/bridge.csv || die "same seed, different results"
