@@ -52,8 +52,10 @@ static int count_collision_elements(const char *path) {
   return n;
 }
 
-/* Run the ring and compare SUMO's frames with the reference CA. */
-static void ring_matches_reference(int substeps, int use_traci) {
+/* Run the ring and compare SUMO's frames with the reference CA.  With a
+ * warm-up the rule runs it alone and SUMO receives the vehicles two steps
+ * before its end: the frames must not show the seam. */
+static void ring_matches_reference(int substeps, int use_traci, long warmup) {
   btw_ctx ctx;
   btw_ctx_init(&ctx);
   ctx.seed = 17;
@@ -61,6 +63,7 @@ static void ring_matches_reference(int substeps, int use_traci) {
   base_config(&tc, jinyu_ring, 0.30);
   tc.substeps = substeps;
   tc.use_traci = use_traci;
+  tc.warmup_steps = warmup;
   char coll[] = "/tmp/btw_collisions_XXXXXX";
   int fd = mkstemp(coll);
   assert_true(fd >= 0);
@@ -134,17 +137,24 @@ static void ring_matches_reference(int substeps, int use_traci) {
 
 static void test_ring_positions_equal_reference_cells(void **state) {
   (void)state;
-  ring_matches_reference(1, 0);
+  ring_matches_reference(1, 0, 0);
+}
+
+static void test_rule_alone_in_the_warmup(void **state) {
+  (void)state;
+  ring_matches_reference(1, 0, 40);
+  ring_matches_reference(10, 0, 40);
 }
 
 static void test_substeps_linear_between_seconds(void **state) {
   (void)state;
-  ring_matches_reference(10, 0);
+  ring_matches_reference(10, 0, 0);
 }
 
 static void test_libtraci_backend(void **state) {
   (void)state;
-  ring_matches_reference(1, 1);
+  ring_matches_reference(1, 1, 0);
+  ring_matches_reference(1, 1, 40);
 }
 
 static unsigned long long run_hash(uint64_t seed, const char *cfg, int boundary, long steps) {
@@ -240,6 +250,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_ring_positions_equal_reference_cells),
       cmocka_unit_test(test_substeps_linear_between_seconds),
+      cmocka_unit_test(test_rule_alone_in_the_warmup),
       cmocka_unit_test(test_libtraci_backend),
       cmocka_unit_test(test_same_seed_same_run),
       cmocka_unit_test(test_open_boundary),

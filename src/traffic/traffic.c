@@ -216,6 +216,13 @@ struct btw_traffic {
   long collisions, teleports;
   long changes[2];
   int started;
+  /* Periodic boundary: the rule alone runs the warm-up (SUMO steps an empty
+   * network to keep its clock) up to rule step switch_step, where every
+   * vehicle enters SUMO where the rule has it (slot = index: the poll's
+   * order, which is the rule's draw order). */
+  int rule_only;
+  long switch_step;
+  int *start_front;      /* per vehicle: front before the rule step being switched */
   btw_scenario scn;      /* open boundary: the demand of the route files */
   long inserted[3];      /* open boundary: vehicles that entered, lanes 0, 1, all */
 };
@@ -267,7 +274,7 @@ void btw_traffic_destroy(btw_traffic *t) {
                   t->slot_v, t->slot_vprev, t->slot_expect_front, t->slot_controlled,
                   t->slot_speed_mps, t->slot_cmd, t->lane, t->front, t->v, t->vprev, t->len,
                   t->vclass, t->id, t->set_slot, t->set_mps, t->changed, t->s_m, t->v_mps,
-                  t->a_mps2};
+                  t->a_mps2, t->start_front};
   for (size_t k = 0; k < sizeof ptrs / sizeof *ptrs; k++) free(ptrs[k]);
   free(t);
 }
@@ -438,10 +445,16 @@ static int populate_ring(btw_ctx *ctx, btw_traffic *t, const btw_traffic_config 
       int k = 0;
       double pos = 0;
       locate(t, tc, s, &k, &pos);
-      int vt = btw_sumo_vtype_find(t->sumo, tc->class_vtype[c]);
-      snprintf(route_id, sizeof route_id, "btw_ring_%d", k);
       int slot = -1;
-      rc = btw_sumo_add_vehicle(ctx, t->sumo, route_id, vt, l, pos, 0.0, &slot);
+      if (t->rule_only) { /* SUMO gets it at the switch, as slot n_placed */
+        slot = (int)t->frame.n++;
+        t->id[slot] = slot, t->vclass[slot] = c, t->lane[slot] = l, t->front[slot] = front;
+        t->v[slot] = t->vprev[slot] = 0, t->len[slot] = len;
+      } else {
+        int vt = btw_sumo_vtype_find(t->sumo, tc->class_vtype[c]);
+        snprintf(route_id, sizeof route_id, "btw_ring_%d", k);
+        rc = btw_sumo_add_vehicle(ctx, t->sumo, route_id, vt, l, pos, 0.0, &slot);
+      }
       if (!rc) rc = ensure_slots(ctx, t, (size_t)slot + 1);
       if (!rc) t->slot_expect_front[slot] = front;
     }
@@ -496,6 +509,10 @@ int btw_traffic_create(btw_ctx *ctx, const btw_traffic_config *tc, btw_traffic *
   size_t cap = (size_t)t->cells * (size_t)t->lanes + 16;
   rc = alloc_step_arrays(ctx, t, cap);
   if (!rc) rc = btw_ca_create(ctx, &t->cfg.rule, cap, &t->ca);
+  t->rule_only = tc->boundary == BTW_BOUNDARY_PERIODIC && !tc->sumo_warmup && t->cfg.warmup_steps >= 3;
+  t->switch_step = t->cfg.warmup_steps - 2;
+  if (!rc && t->rule_only && !(t->start_front = calloc(cap + 1, sizeof *t->start_front)))
+    rc = btw_fail(ctx, BTW_ENOMEM, "out of memory for %zu vehicles", cap);
   if (!rc && tc->boundary == BTW_BOUNDARY_PERIODIC) rc = populate_ring(ctx, t, tc);
   if (rc) {
     btw_traffic_destroy(t);
@@ -576,10 +593,12 @@ static int read_state(btw_ctx *ctx, btw_traffic *t, int at_rule_step) {
 static int apply_rule(btw_ctx *ctx, btw_traffic *t) {
   btw_ca_state cs = {.n = t->frame.n, .lane = t->lane, .front = t->front, .v = t->v,
                      .v_prev = t->vprev, .len = t->len, .changed = t->changed};
+  if (t->rule_only) memcpy(t->start_front, t->front, t->frame.n * sizeof *t->front);
   int rc = btw_ca_step(ctx, t->ca, &cs, t->rng);
   if (rc) return rc;
   t->changes[0] = btw_ca_lane_changes(t->ca, 0);
   t->changes[1] = btw_ca_lane_changes(t->ca, 1);
+  if (t->rule_only) return 0; /* SUMO has no vehicles yet */
   const double cell = t->cfg.cell_m;
   size_t n_set = 0;
   for (size_t i = 0; i < cs.n; i++) {
@@ -606,13 +625,98 @@ static int apply_rule(btw_ctx *ctx, btw_traffic *t) {
   return btw_sumo_set_speeds(ctx, t->sumo, t->set_slot, t->set_mps, n_set);
 }
 
+/* The frame of a rule step the rule ran alone: where the rule has every
+ * vehicle (fronts on cells, as SUMO would report them). */
+static void rule_frame(btw_traffic *t) {
+  const double cell = t->cfg.cell_m;
+  for (size_t i = 0; i < t->frame.n; i++) {
+    t->s_m[i] = (t->front[i] + 1) * cell;
+    t->v_mps[i] = t->v[i] * cell;
+    t->a_mps2[i] = (t->v[i] - t->vprev[i]) * cell; /* over the 1 s rule step */
+    t->slot_v[i] = t->v[i], t->slot_vprev[i] = t->vprev[i];
+  }
+  t->frame = (btw_traffic_frame){.t_s = btw_sumo_time(t->sumo), .rule_step = t->rule_step,
+                                 .warming_up = t->rule_step <= t->cfg.warmup_steps, .at_rule_step = 1,
+                                 .n = t->frame.n, .id = t->id, .vclass = t->vclass, .lane = t->lane,
+                                 .s_m = t->s_m, .v_mps = t->v_mps, .a_mps2 = t->a_mps2, .len_cells = t->len};
+}
+
+/* The switch: the rule has just made a step; every vehicle enters SUMO, in
+ * slot order, where it is after the step's first SUMO step (insertion
+ * takes that step and does not move it), at rest, then is taken under
+ * control at its rule speed for the rest of the step. */
+static int enter_sumo(btw_ctx *ctx, btw_traffic *t) {
+  const btw_traffic_config *tc = &t->cfg;
+  const double cell = tc->cell_m, frac = 1.0 / tc->substeps;
+  char route_id[64];
+  int rc = 0;
+  for (size_t i = 0; i < t->frame.n && !rc; i++) {
+    double s = (t->start_front[i] + 1 + t->v[i] * frac) * cell;
+    if (s > t->length_m + 1e-9) s -= t->length_m;
+    int k = 0, slot = -1;
+    double pos = 0;
+    locate(t, tc, s, &k, &pos);
+    snprintf(route_id, sizeof route_id, "btw_ring_%d", k);
+    int vt = btw_sumo_vtype_find(t->sumo, tc->class_vtype[t->vclass[i]]);
+    rc = btw_sumo_add_vehicle(ctx, t->sumo, route_id, vt, t->lane[i], pos, 0.0, &slot);
+    if (!rc && slot != (int)i) rc = btw_fail(ctx, BTW_EINTERNAL, "SUMO gave vehicle %zu slot %d", i, slot);
+  }
+  if (!rc) rc = btw_sumo_step(ctx, t->sumo);
+  if (!rc) rc = btw_sumo_poll(ctx, t->sumo, &t->st);
+  if (!rc && t->st.n != t->frame.n)
+    rc = btw_fail(ctx, BTW_EINTERNAL, "SUMO inserted %zu of the ring's %zu vehicles at the end of the warm-up",
+                  t->st.n, t->frame.n);
+  for (size_t i = 0; i < t->frame.n && !rc; i++) {
+    rc = btw_sumo_take_control(ctx, t->sumo, (int)i);
+    t->slot_controlled[i] = 1;
+    t->slot_v[i] = t->v[i], t->slot_vprev[i] = t->vprev[i];
+    t->slot_expect_front[i] = t->front[i];
+    t->slot_cmd[i] = t->v[i];
+    t->slot_speed_mps[i] = 0;
+    t->set_slot[i] = (int)i, t->set_mps[i] = t->v[i] * cell;
+  }
+  if (!rc) rc = btw_sumo_set_speeds(ctx, t->sumo, t->set_slot, t->set_mps, t->frame.n);
+  t->rule_only = 0;
+  return rc;
+}
+
 int btw_traffic_step(btw_ctx *ctx, btw_traffic *t, const btw_traffic_frame **frame) {
   *frame = NULL;
   int rc = 0;
+  if (t->rule_only && t->started && t->rule_step < t->total_rule_steps) {
+    if ((rc = apply_rule(ctx, t))) return rc;
+    if (t->rule_step == t->switch_step) { /* SUMO from here on */
+      if ((rc = enter_sumo(ctx, t))) return rc;
+      int at_rule = ++t->sub == t->cfg.substeps;
+      if (at_rule) t->sub = 0, t->rule_step++;
+      if ((rc = read_state(ctx, t, at_rule))) return rc;
+      /* SUMO reports the inserted vehicles at rest; they moved at the rule's
+       * speed, as they would have under SUMO (slot = index) */
+      const double cell = t->cfg.cell_m;
+      for (size_t i = 0; i < t->frame.n; i++) {
+        int slot = t->id[i];
+        t->v_mps[i] = t->slot_speed_mps[slot] = t->slot_v[slot] * cell;
+        t->a_mps2[i] = (t->slot_v[slot] - t->slot_vprev[slot]) * cell * t->cfg.substeps;
+      }
+      *frame = &t->frame;
+      return 0;
+    }
+    for (int k = 0; k < t->cfg.substeps; k++) /* an empty network: SUMO's clock only */
+      if ((rc = btw_sumo_step(ctx, t->sumo))) return rc;
+    t->rule_step++;
+    rule_frame(t);
+    *frame = &t->frame;
+    return 0;
+  }
   if (!t->started) {
     /* the first frame: the vehicles as inserted, before any rule step */
     t->started = 1;
     if ((rc = btw_sumo_step(ctx, t->sumo))) return rc;
+    if (t->rule_only) {
+      rule_frame(t);
+      *frame = &t->frame;
+      return 0;
+    }
     if ((rc = read_state(ctx, t, 1))) return rc;
     if (t->cfg.boundary == BTW_BOUNDARY_PERIODIC && t->frame.n != t->st.n)
       return btw_fail(ctx, BTW_EINTERNAL, "SUMO inserted %zu of the ring's vehicles", t->frame.n);

@@ -88,6 +88,11 @@ typedef struct btw_traffic_config {
   char *class_vtype[BTW_MAX_CLASSES];
   double class_share[BTW_MAX_CLASSES]; /* by vehicle count, sums to 1 */
   int use_traci, gui, verbose;
+  /* 1: SUMO carries the ring's vehicles through the warm-up too.  Default 0:
+   * the rule alone moves them (it is the truth SUMO follows: identical
+   * draws, identical traffic) and SUMO receives them two rule steps before
+   * the warm-up ends, where they are (tests compare the two). */
+  int sumo_warmup;
   char *collision_output;   /* NULL, or SUMO --collision-output file */
   char *class_where[BTW_MAX_CLASSES]; /* "study.xml:12: <class>" for messages; NULL: default mix */
   struct {                  /* the <fundamental> sweep (periodic boundary) */
