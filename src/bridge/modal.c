@@ -384,13 +384,7 @@ static long locate(const btw_modal *m, double x, weights *w) {
 }
 
 /* out[k] += scale * (interpolated component c), for derivative or value. */
-/* The modal rows' inner loop: built for baseline x86-64 and x86-64-v3 (AVX2,
- * FMA), chosen at load time (GCC target_clones; solver.c does the same). */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define BTW_HOT __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define BTW_HOT
-#endif
+/* BTW_HOT (core.h): built for baseline x86-64 and x86-64-v3. */
 static void interpolate(const btw_modal *m, const weights *w, long i, int c, int deriv, double scale, int add,
                         double *restrict out);
 static void accumulate(const btw_modal *m, const weights *w, long i, int c, int deriv,

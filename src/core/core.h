@@ -125,6 +125,19 @@ const char *btw_format_hms(char *buf, size_t cap, double seconds);
 /* Wall-clock seconds from a monotonic clock (for progress and benchmarks). */
 double btw_now_s(void);
 
+/* ---- hot loops ---------------------------------------------------------- */
+/* The inner loops of the coupled solver (modal rows, vehicle Newton steps,
+ * wheel geometry): built twice, for the baseline x86-64 and for x86-64-v3
+ * (AVX2, FMA), chosen when the program loads (GCC's target_clones), so one
+ * binary runs everywhere and uses the wider vectors where the CPU has them.
+ * (Results then agree between CPU kinds to round-off, not bit for bit: one
+ * seed reproduces a run exactly on one kind of CPU.) */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define BTW_HOT __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define BTW_HOT
+#endif
+
 /* ---- random streams ---------------------------------------------------- */
 /* Every random input draws from its own stream, named after what it is for
  * ("traffic", "road/lane0", "tyre-s/veh17", …) and derived from the run's

@@ -368,7 +368,7 @@ static int in_window(const btw_kin *k, double s) {
   return s >= lo && s <= lo + len;
 }
 
-int btw_kin_at(btw_kin *k, double t, btw_solver_input *in, size_t cap, size_t *n) {
+BTW_HOT int btw_kin_at(btw_kin *k, double t, btw_solver_input *in, size_t cap, size_t *n) {
   size_t m = 0;
   *n = 0;
   if (!k->have_frame || t < k->t_last - 2 * k->span_s - 2.0 || t > k->t_last + 1e-9)

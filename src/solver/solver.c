@@ -37,15 +37,7 @@
 
 typedef double v4d __attribute__((vector_size(32))); /* GCC/Clang vector extension */
 
-/* The loops over the modes (per wheel and pass) are the solver's inner
- * loops: built twice, for the baseline x86-64 and for x86-64-v3 (AVX2,
- * FMA), chosen when the program loads (GCC's target_clones), so one binary
- * runs everywhere and uses the wider vectors where the CPU has them. */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define BTW_HOT __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define BTW_HOT
-#endif
+/* BTW_HOT (core.h): built for baseline x86-64 and x86-64-v3. */
 
 static const char *const method_names[] = {"fast", "dense", "decoupled"};
 const char *btw_solver_method_name(int m) { return m >= 0 && m <= 2 ? method_names[m] : "?"; }
@@ -410,7 +402,7 @@ BTW_HOT static void combine_rows(const double *restrict C, size_t nb, double y, 
 
 /* Wheel geometry, rows and the rigid road under the patch, for the slot's
  * kinematics (its m and kin already set). */
-static void wheel_geometry(btw_solver *s, slot *sl) {
+BTW_HOT static void wheel_geometry(btw_solver *s, slot *sl) {
   const btw_vehicle *v = sl->model;
   sl->on_deck = 0;
   int nd = 0, comp_on = 0;

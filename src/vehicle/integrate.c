@@ -244,7 +244,7 @@ static void history(btw_vehicle_integ *it) {
   for (int i = 0; i < n; i++) it->h[i] += v->f_gravity[i];
 }
 
-int btw_vehicle_integ_trial(btw_ctx *ctx, btw_vehicle_integ *it, const btw_vehicle_motion *m,
+BTW_HOT int btw_vehicle_integ_trial(btw_ctx *ctx, btw_vehicle_integ *it, const btw_vehicle_motion *m,
                             const btw_wheel_input *in, const double *f_ext) {
   const btw_vehicle *v = it->v;
   const int n = it->n;

@@ -149,7 +149,7 @@ static void truck_destroy(void *impl) {
   free(t);
 }
 
-static int truck_contact(const btw_vehicle *v, const btw_vehicle_motion *m, const double *q,
+BTW_HOT static int truck_contact(const btw_vehicle *v, const btw_vehicle_motion *m, const double *q,
                          const double *qd, const btw_wheel_input *in, btw_wheel_force *out) {
   const truck *t = v->impl;
   const double *p = t->p;
