@@ -180,7 +180,7 @@ static void flush_tiny(struct btw_wfilter *f) {
       if (fabs(f->s[k][j]) < 1e-150) f->s[k][j] = 0.0;
 }
 
-void btw_comfort_push(btw_comfort *c, double ax, double ay, double az) {
+BTW_HOT void btw_comfort_push(btw_comfort *c, double ax, double ay, double az) {
   axis_push(c, 0, ax);
   axis_push(c, 1, ay);
   axis_push(c, 2, az);

@@ -662,7 +662,16 @@ static int for_vehicles(btw_ctx *ctx, btw_solver *s, int which, vehicle_fn fn, d
   const long na = (long)s->n_active;
   s->fail_rc = 0;
   s->fail_at = (size_t)-1;
-#pragma omp parallel num_threads(s->threads) if (s->threads > 1 && na > 8)
+  if (s->threads <= 1 || na <= 8) { /* no team, no copy of the context */
+    for (long a = 0; a < na; a++) {
+      slot *sl = &s->slots[s->active[a]];
+      if (sl->pub.joined || (which >= 0 && sl->on_deck != which)) continue;
+      int rc = fn(ctx, s, sl, t);
+      if (rc) return rc;
+    }
+    return 0;
+  }
+#pragma omp parallel num_threads(s->threads)
   {
     btw_ctx tctx = *ctx;
 #pragma omp for schedule(dynamic, 2)

@@ -54,7 +54,7 @@ static void mass3_destroy(void *impl) {
   free(m);
 }
 
-static int mass3_contact(const btw_vehicle *v, const btw_vehicle_motion *mo, const double *q,
+BTW_HOT static int mass3_contact(const btw_vehicle *v, const btw_vehicle_motion *mo, const double *q,
                          const double *qd, const btw_wheel_input *in, btw_wheel_force *out) {
   const mass3 *m = v->impl;
   const double *p = m->p;
