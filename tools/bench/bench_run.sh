@@ -32,12 +32,22 @@ print('%d substeps, %.2f passes, up to %d vehicles in the zone, %.0f us per subs
     "$(echo "$dur / $wall" | bc -l)" "$sub"
   echo "$wall"  > "$work/last"
 }
-echo "bench_run: $(nproc) CPUs, $(date -u +%F)"
-measure "paper scale, 600 s" "$work/nowind.xml" 600
-base=$(cat "$work/last")
+# The host's speed for memory-bound work drifts by up to 20 % within minutes
+# (same binary, other sessions paused): the 600 s cases run BENCH_REPEAT
+# times (default 3), alternating with and without wind, and the best of
+# each is compared.
+repeat=${BENCH_REPEAT:-3}
+echo "bench_run: $(nproc) CPUs, $(date -u +%F), best of $repeat"
+best() { sort -n | head -1; }
+: > "$work/base" ; : > "$work/windt"
+for r in $(seq "$repeat"); do
+  measure "paper scale, 600 s (run $r)" "$work/nowind.xml" 600; cat "$work/last" >> "$work/base"
+  measure "paper scale + wind U=17.6, 600 s (run $r)" "$work/wind.xml" 600; cat "$work/last" >> "$work/windt"
+done
+base=$(best < "$work/base") wind=$(best < "$work/windt")
+printf 'paper scale, 600 s: best %.1f s wall (%.1fx real time), worst %.1f s; with wind: best %.1f s\n' \
+  "$base" "$(echo "600 / $base" | bc -l)" "$(sort -n "$work/base" | tail -1)" "$wind"
 measure "paper scale, 1200 s (memory)" "$work/nowind.xml" 1200
-measure "paper scale + wind U=17.6, 600 s" "$work/wind.xml" 600
-wind=$(cat "$work/last")
 printf 'wind adds %.0f %% to the run\n' "$(echo "100 * ($wind / $base - 1)" | bc -l)"
 # the dense monolithic reference on a reduced case
 for solver in fast dense; do
