@@ -76,4 +76,8 @@ target_link_libraries(btw INTERFACE btw_core btw_config btw_io btw_road btw_comf
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.c)
 add_executable(btwsim ${app_srcs})
 target_link_libraries(btwsim PRIVATE btw)
+# `btwsim sweep` hands cases to the ranks of an MPI job (Open MPI, Debian's
+# libopenmpi-dev): a declared dependency, always built in.
+find_package(MPI REQUIRED COMPONENTS C)
+target_link_libraries(btwsim PRIVATE MPI::MPI_C)
 set_target_properties(btwsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -11,6 +11,7 @@ packages=(
   python3-matplotlib python3-numpy
   python3-scipy                # tools/bench/comfort_numpy.py (the comfort benchmark)
   xvfb xauth                   # a virtual display for the sumo-gui test
+  libopenmpi-dev openmpi-bin   # btwsim sweep on MPI (mpirun -np N btwsim sweep ...)
 )
 missing=()
 for p in "${packages[@]}"; do
