@@ -272,12 +272,12 @@ static int read_sweep(sweep *sw) {
         for (size_t q = 0; q < (b == a ? p : sw->axes[b].n_params); q++)
           if (!strcmp(pa->path, sw->axes[b].params[q].path))
             return btw_fail(ctx, BTW_EINVAL, "%s:%d: <param path='%s'>: the path is varied twice (also on line %d)",
-                            sw->file, pa->line, pa->path, sw->axes[b].params[q].line);
+                            btw_config_file(sw->cfg), pa->line, pa->path, sw->axes[b].params[q].line);
       for (size_t i = 0; i < sw->n_fixed; i++) {
         size_t len = strlen(pa->path);
         if (!strncmp(sw->fixed[i], pa->path, len) && sw->fixed[i][len] == '=')
           return btw_fail(ctx, BTW_EINVAL, "%s:%d: <param path='%s'> is varied and also set for every case ('%s')",
-                          sw->file, pa->line, pa->path, sw->fixed[i]);
+                          btw_config_file(sw->cfg), pa->line, pa->path, sw->fixed[i]);
       }
     }
   if (cli->have_seed) { /* --seed N: that seed only */
@@ -333,10 +333,10 @@ static int expand(sweep *sw) {
   size_t n = sw->n_seeds;
   for (size_t a = 0; a < sw->n_axes; a++) {
     if (sw->axes[a].n_values && n > 100000 / sw->axes[a].n_values)
-      return btw_fail(ctx, BTW_EINVAL, "%s: the grid has more than 100000 cases", sw->file);
+      return btw_fail(ctx, BTW_EINVAL, "%s: the grid has more than 100000 cases", btw_config_file(sw->cfg));
     n *= sw->axes[a].n_values;
   }
-  if (!n) return btw_fail(ctx, BTW_EINVAL, "%s: the grid is empty (no case to run)", sw->file);
+  if (!n) return btw_fail(ctx, BTW_EINVAL, "%s: the grid is empty (no case to run)", btw_config_file(sw->cfg));
   if (!(sw->cases = calloc(n, sizeof *sw->cases))) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   sw->n_cases = n;
   for (size_t i = 0; i < n; i++) {
@@ -356,7 +356,7 @@ static int expand(sweep *sw) {
         return btw_fail(ctx, BTW_EINVAL,
                         "%s: cases %zu and %zu would both be named '%s' (values that differ only in characters "
                         "other than letters, digits, '.', '+', '-'): use values that differ otherwise",
-                        sw->file, k + 1, i + 1, c->id);
+                        btw_config_file(sw->cfg), k + 1, i + 1, c->id);
   }
   return 0;
 }
@@ -384,7 +384,7 @@ static int check_case(sweep *sw, sw_case *c) {
     ctx->verbosity = BTW_QUIET; /* the case's run prints its own warnings into its log */
     rc = btw_config_load(ctx, sw->study, (const char *const *)sets, k + 1, NULL, &cfg);
     ctx->verbosity = verbosity;
-    if (rc) btw_fail_prefix(ctx, "%s: case %s: ", sw->file, c->id);
+    if (rc) btw_fail_prefix(ctx, "%s: case %s: ", btw_config_file(sw->cfg), c->id);
   }
   if (!rc) {
     char *dump = btw_config_dump(cfg);
