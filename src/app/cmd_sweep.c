@@ -140,7 +140,7 @@ static char *absolute(btw_ctx *ctx, const char *p) {
 }
 
 /* ---- phase 1: the sweep file -------------------------------------------- */
-static int read_values(sweep *sw, const btw_cfg_node *pn, sw_param *p) {
+static int read_values(sweep *sw, const btw_cfg_node *pn, sw_param *p, int zipped) {
   btw_ctx *ctx = sw->ctx;
   const char *path = NULL, *values = NULL;
   btw_cfg_string(ctx, sw->cfg, pn, "path", "", &path);
@@ -168,7 +168,7 @@ static int read_values(sweep *sw, const btw_cfg_node *pn, sw_param *p) {
   }
   if (!p->n)
     return btw_cfg_fail(ctx, sw->cfg, pn, "path='%s' has no values: the grid is empty (no case to run)", path);
-  for (size_t i = 0; i < p->n; i++)
+  for (size_t i = 0; i < p->n && !zipped; i++) /* a zip's tuples are checked whole */
     for (size_t k = 0; k < i; k++)
       if (!strcmp(p->values[i], p->values[k]))
         return btw_cfg_fail(ctx, sw->cfg, pn, "path='%s': value '%s' is listed twice", path, p->values[i]);
@@ -186,7 +186,7 @@ static int add_axis(sweep *sw, const btw_cfg_node *node, int zip) {
        pn = zip ? btw_cfg_next(pn, "param") : NULL) {
     if (push(ctx, (void **)&a->params, &a->n_params, sizeof *a->params)) return BTW_ENOMEM;
     sw_param *p = &a->params[a->n_params - 1];
-    int rc = read_values(sw, pn, p);
+    int rc = read_values(sw, pn, p, zip);
     if (rc) return rc;
     if (a->n_params > 1 && p->n != a->n_values)
       return btw_cfg_fail(ctx, sw->cfg, pn,
@@ -194,6 +194,14 @@ static int add_axis(sweep *sw, const btw_cfg_node *node, int zip) {
                           "must have the same length", p->path, p->n, a->params[0].path, a->n_values);
     a->n_values = p->n;
   }
+  for (size_t i = 0; i < a->n_values; i++)
+    for (size_t k = 0; k < i; k++) {
+      size_t same = 0;
+      for (size_t p = 0; p < a->n_params; p++) same += !strcmp(a->params[p].values[i], a->params[p].values[k]);
+      if (same == a->n_params)
+        return btw_cfg_fail(ctx, sw->cfg, node, "%s %zu and %zu are the same: every case would run twice",
+                            zip ? "tuples" : "values", k + 1, i + 1);
+    }
   return 0;
 }
 
@@ -1085,7 +1093,7 @@ static int under_mpi_launcher(void) {
 }
 
 /* Phases 1 and 2 on rank 0; 0 or the error status (its message in ctx). */
-static int prepare(sweep *sw, runner *r, int resume) {
+static int prepare(sweep *sw, runner *r, int resume, int list) {
   btw_ctx *ctx = sw->ctx;
   int rc = read_sweep(sw);
   if (!rc) rc = expand(sw);
@@ -1110,6 +1118,14 @@ static int prepare(sweep *sw, runner *r, int resume) {
     free(parent);
   }
   for (size_t i = 0; !rc && i < sw->n_cases; i++) rc = check_case(sw, &sw->cases[i]);
+  if (!rc && list) { /* --list: the cases, checked; nothing made */
+    for (size_t i = 0; i < sw->n_cases; i++) {
+      printf("%s", sw->cases[i].id);
+      for (char **a = sw->cases[i].argv + 5; *a; a++) printf(" %s", *a);
+      printf("\n");
+    }
+    return 0;
+  }
   if (!rc) rc = prepare_folder(sw, resume);
   if (!rc && !(r->todo = calloc(sw->n_cases + 1, sizeof *r->todo))) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
   for (size_t i = 0; !rc && i < sw->n_cases; i++) {
@@ -1135,10 +1151,11 @@ int btw_cmd_sweep(int argc, char **argv) {
                             "`btwsim run` process (on --jobs processes, or the ranks of an MPI job), and gather\n"
                             "DIR/sweep.csv and DIR/sweep.json (docs/sweep.md)."};
   const char *jobs_text = NULL;
-  int resume = 0, force_mpi = 0, no_mpi = 0;
+  int resume = 0, force_mpi = 0, no_mpi = 0, list = 0;
   const btw_cli_opt extra[] = {
       {"--jobs", &jobs_text, NULL, "cases run at once on this machine (per MPI rank), default 1; 0: one per core"},
       {"--resume", NULL, &resume, "continue the sweep in an existing -o folder (as a rerun into it does)"},
+      {"--list", NULL, &list, "check every case and print its id and options; run nothing, write nothing"},
       {"--mpi", NULL, &force_mpi, "start MPI even when no MPI launcher is seen"},
       {"--no-mpi", NULL, &no_mpi, "never start MPI"},
       {NULL, NULL, NULL, NULL}};
@@ -1165,7 +1182,7 @@ int btw_cmd_sweep(int argc, char **argv) {
     btw_cli_free(&cli);
     return BTW_EXIT_USAGE;
   }
-  int use_mpi = !no_mpi && (force_mpi || under_mpi_launcher()), rank = 0, size = 1;
+  int use_mpi = !no_mpi && !list && (force_mpi || under_mpi_launcher()), rank = 0, size = 1;
   if (use_mpi) {
     /* process-wide settings Open MPI reads at MPI_Init (the program's, DESIGN.md) */
     setenv("OMPI_MCA_mpi_warn_on_fork", "0", 0);
@@ -1187,10 +1204,10 @@ int btw_cmd_sweep(int argc, char **argv) {
   } else {
     sweep sw = {.ctx = &ctx, .cli = &cli, .lock_fd = -1};
     runner r = {.sw = &sw};
-    rc = prepare(&sw, &r, resume);
-    int go = rc ? 1 : 0;
+    rc = prepare(&sw, &r, resume, list);
+    int go = rc || list ? 1 : 0;
     for (int k = 1; k < size; k++) MPI_Send(&go, 1, MPI_INT, k, TAG_GO, MPI_COMM_WORLD);
-    if (!rc) {
+    if (!rc && !list) {
       if (r.n_resumed)
         btw_info(&ctx, "sweep: %zu of %zu cases resumed from %s", r.n_resumed, sw.n_cases, sw.dir);
       if (size > 1)
