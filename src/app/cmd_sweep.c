@@ -941,6 +941,8 @@ static int write_json(sweep *sw, FILE *f, const name_list *pts, const name_list 
   sj_write_str(f, sw->study);
   fprintf(f, ",\n  \"name\": ");
   sj_write_str(f, sw->name);
+  fprintf(f, ",\n  \"description\": ");
+  sj_write_str(f, sw->description);
   name_list params = {0};
   for (size_t a = 0; a < sw->n_axes; a++)
     for (size_t p = 0; p < sw->axes[a].n_params; p++)
