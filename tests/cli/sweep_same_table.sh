@@ -26,7 +26,12 @@ XML
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 "$BTW" sweep s.sweep.xml -o serial 2> serial.err || die "serial sweep exited $?: $(cat serial.err)"
 "$BTW" sweep s.sweep.xml -o jobs --jobs 2 2> jobs.err || die "--jobs 2 sweep exited $?: $(cat jobs.err)"
-mpirun -np 2 --oversubscribe "$BTW" sweep s.sweep.xml -o mpi > mpi.out 2> mpi.err ||
+# Under AddressSanitizer, Open MPI's own allocations at MPI_Init (in
+# components it dlcloses at exit, so no suppression can name them) are
+# reported as leaks: leak checking is off for the MPI run only; the serial
+# and --jobs runs above check the same code (and the cases) with it on.
+ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" \
+  mpirun -np 2 --oversubscribe "$BTW" sweep s.sweep.xml -o mpi > mpi.out 2> mpi.err ||
   die "mpirun -np 2 sweep exited $?: $(cat mpi.err mpi.out)"
 grep -q 'on 2 MPI ranks' mpi.err || die "the MPI sweep did not run on 2 ranks: $(cat mpi.err)"
 
