@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bench_sweep.sh — `btwsim sweep` scaling (issue 12's target): 8 short cases
 # of the default study (occupancy 0.07/0.15 x seat present/simplified x
-# seeds 1, 2; 10 s recorded after a 2 s settle, the traffic warm-up
+# seeds 1, 2; 60 s recorded after a 2 s settle, the traffic warm-up
 # included) serially, with --jobs 2 and with `mpirun -np 2`; wall time of
 # each, best of REPS (default 3), and the ratios to the serial time
 # (target <= 0.6).  Every case is a `btwsim run` process, so the figure is
@@ -17,7 +17,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cat > "$work/bench.sweep.xml" <<XML
 <sweep name="bench: 8 short cases" study="$root/configs/default.xml">
-  <set path="run.duration" value="10"/>
+  <set path="run.duration" value="60"/>
   <set path="run.settle" value="2"/>
   <param path="traffic.occupancy" values="0.07 0.15"/>
   <param path="run.seat" values="present simplified"/>
