@@ -65,10 +65,10 @@ BTW_HOT static int mass3_contact(const btw_vehicle *v, const btw_vehicle_motion 
   double pen = in->z[0] - q[2], pend = in->zd[0] - qd[2];
   if (pen > 0) {
     o->V += 0.5 * p[P_KZ] * pen * pen;
-    double f = p[P_KZ] * pen + p[P_CZ] * pend;
+    double kt, ct, f = veh_radial(p[P_KZ], p[P_CZ], pen, pend, &kt, &ct);
     if (f > 0) {
       o->F[2] = f;
-      o->K[8] = p[P_KZ], o->C[8] = p[P_CZ];
+      o->K[8] = kt, o->C[8] = ct;
       o->n_contact = 1;
     }
   }

@@ -176,9 +176,9 @@ BTW_HOT static int truck_contact(const btw_vehicle *v, const btw_vehicle_motion 
       if (pen <= 0) continue;
       double pend = wi->zd[k] - qd[jz];
       V += 0.5 * kp * pen * pen;
-      double f = kp * pen + cp * pend;
-      if (f <= 0) continue; /* separating faster than the spring extends: no pull */
-      Fz += f, Kzz += kp, Czz += cp;
+      double kt, ct, f = veh_radial(kp, cp, pen, pend, &kt, &ct);
+      if (f <= 0) continue;
+      Fz += f, Kzz += kt, Czz += ct;
       o->n_contact++;
     }
     /* lateral and longitudinal springs, relative to the surface and the S-path */

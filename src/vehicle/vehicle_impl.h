@@ -83,4 +83,24 @@ void veh_spath_wheel(const btw_vehicle *v, const btw_vehicle_motion *m, int w, d
 static inline double veh_max(double a, double b) { return a > b ? a : b; }
 static inline double veh_min(double a, double b) { return a < b ? a : b; }
 
+/* A radial tyre spring k with damper c at a penetration pen > 0 (rate pend):
+ * the force pushes, never pulls, and the damper fades in over the first
+ * BTW_VEHICLE_CONTACT_RAMP of compression, so the force is continuous
+ * where a wheel meets the road.  (A Kelvin-Voigt tyre would take a step of
+ * c·pend at touch-down; Newton's iterations then cycle between the two
+ * sides of the step for ever — a sedan at 37.5 m/s on the year-13 surface.)
+ * Returns the force and its tangents -dF/dr (r = -pen) and -dF/drdot. */
+#define VEH_CONTACT_RAMP 1e-3 /* m */
+static inline double veh_radial(double k, double c, double pen, double pend, double *kt, double *ct) {
+  const double ramp = pen < VEH_CONTACT_RAMP ? pen / VEH_CONTACT_RAMP : 1.0;
+  const double f = k * pen + c * ramp * pend;
+  if (f <= 0) { /* separating faster than the spring extends: no pull */
+    *kt = *ct = 0;
+    return 0;
+  }
+  *kt = k + (pen < VEH_CONTACT_RAMP ? c * pend / VEH_CONTACT_RAMP : 0.0);
+  *ct = c * ramp;
+  return f;
+}
+
 #endif /* BTW_VEHICLE_IMPL_H */

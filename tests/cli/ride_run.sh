@@ -55,6 +55,14 @@ cmp -s <(grep '^seat,' a/comfort.csv) <(grep '^seat,' o/comfort.csv) || die "the
 "$BTWSIM" ride study.xml -o d --quiet --set ride.vtype=sedan > /dev/null 2>&1 || die "sedan run"
 grep -v '^#' d/ride.csv | head -1 | grep -qx 't_s,s_m,body_ax_ms2,body_ay_ms2,body_az_ms2,wheel0_Fz_N' || die "sedan columns"
 
+# a sedan at the top speed on the year-13 slow lane leaves the road and lands
+# again many times: every landing must converge (a tyre whose damper acted in
+# full at touch-down made Newton cycle for ever: "did not converge" at 11 s)
+"$BTWSIM" ride "$SRC/configs/ride_sedan.xml" -o air --set ride.speed=37.5 --set ride.lane=0 \
+  --set ride.distance=3000 > air.out 2> air.err || die "sedan at 37.5 m/s on year 13: $(cat air.err)"
+grep -q "off the road" air.out air.err ||
+  die "the sedan never left the road at 37.5 m/s on year 13: the test lost its point"
+
 # the plot
 if [ -x /usr/bin/python3 ]; then
   /usr/bin/python3 "$SRC/tools/plot_ride.py" a -o ride.png > /dev/null 2> plot.err || die "plot_ride.py: $(cat plot.err)"
