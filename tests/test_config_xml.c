@@ -292,9 +292,9 @@ static void test_set_remove(void **state) {
   const btw_cfg_node *ride = btw_cfg_child(btw_config_root(cfg), "ride");
   assert_false(btw_cfg_has(ride, "distance"));
   assert_true(btw_cfg_has(ride, "duration"));
-  char *dump = btw_config_dump(cfg);
+  char *dump = btw_config_dump(&ctx, cfg);
   assert_null(strstr(dump, "distance"));
-  free(dump);
+  btw_free(dump);
   btw_config_destroy(cfg);
   char logbuf[1024] = "";
   FILE *log = fmemopen(logbuf, sizeof logbuf, "w");

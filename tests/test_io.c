@@ -269,7 +269,7 @@ static void test_failed_marker_from_the_start(void **state) {
   char *p = btw_outdir_path_of(&ctx, od, "own.csv");
   assert_non_null(p);
   write_file(p, "written by another writer\n");
-  free(p);
+  btw_free(p);
   assert_null(btw_outdir_path_of(&ctx, od, "../escape"));
   assert_int_equal(ctx.status, BTW_EINTERNAL);
   btw_clear_error(&ctx);

@@ -27,15 +27,15 @@ static const char *jinyu_open = BTW_SOURCE_DIR "/sumo_scenarios/jinyu_open/jinyu
 
 static void base_config(btw_traffic_config *tc, const char *sumocfg, double rho) {
   btw_traffic_config_defaults(tc);
-  tc->sumocfg = strdup(sumocfg);
+  tc->sumocfg = btw_strdup(NULL, sumocfg);
   static const char *edges[] = {"approach_in", "bridge", "approach_out"};
   tc->n_route_edges = 3;
-  tc->route_edges = calloc(3, sizeof *tc->route_edges);
-  for (int i = 0; i < 3; i++) tc->route_edges[i] = strdup(edges[i]);
+  tc->route_edges = btw_calloc(NULL, 3, sizeof *tc->route_edges);
+  for (int i = 0; i < 3; i++) tc->route_edges[i] = btw_strdup(NULL, edges[i]);
   static const char *cls[] = {"heavy_truck", "light_truck", "sedan"};
   static const double share[] = {0.2, 0.2, 0.6};
   tc->n_classes = 3;
-  for (int i = 0; i < 3; i++) tc->class_vtype[i] = strdup(cls[i]), tc->class_share[i] = share[i];
+  for (int i = 0; i < 3; i++) tc->class_vtype[i] = btw_strdup(NULL, cls[i]), tc->class_share[i] = share[i];
   tc->occupancy = rho;
   tc->warmup_steps = 0;
   tc->steps = 200;
@@ -67,7 +67,7 @@ static void ring_matches_reference(int substeps, int use_traci, long warmup) {
   char coll[] = "/tmp/btw_collisions_XXXXXX";
   int fd = mkstemp(coll);
   assert_true(fd >= 0);
-  tc.collision_output = strdup(coll);
+  tc.collision_output = btw_strdup(NULL, coll);
   btw_traffic *t = NULL;
   if (btw_traffic_create(&ctx, &tc, &t)) fail_msg("%s", ctx.message);
   const int L = btw_traffic_cells(t);
@@ -220,18 +220,18 @@ static void test_bad_inputs(void **state) {
   (void)state;
   btw_traffic_config tc;
   base_config(&tc, jinyu_ring, 0.3);
-  free(tc.class_vtype[2]);
-  tc.class_vtype[2] = strdup("tram");
+  btw_free(tc.class_vtype[2]);
+  tc.class_vtype[2] = btw_strdup(NULL, "tram");
   expect_create_error(&tc, "class vType 'tram' is not a vType of");
   btw_traffic_config_clear(&tc);
 
   base_config(&tc, jinyu_ring, 0.3);
   tc.n_route_edges = 2; /* approach_in + bridge = 2209 m: not whole cells */
-  free(tc.route_edges[2]);
+  btw_free(tc.route_edges[2]);
   tc.route_edges[2] = NULL;
   expect_create_error(&tc, "must be a whole number of cells");
   tc.n_route_edges = 3;
-  tc.route_edges[2] = strdup("nowhere");
+  tc.route_edges[2] = btw_strdup(NULL, "nowhere");
   expect_create_error(&tc, "route edge 'nowhere' is not in the SUMO network");
   btw_traffic_config_clear(&tc);
 

@@ -34,15 +34,15 @@ static const char *jinyu_open = BTW_SOURCE_DIR "/sumo_scenarios/jinyu_open/jinyu
 
 static void base_config(btw_traffic_config *tc, const char *sumocfg, int boundary) {
   btw_traffic_config_defaults(tc);
-  tc->sumocfg = strdup(sumocfg);
+  tc->sumocfg = btw_strdup(NULL, sumocfg);
   static const char *edges[] = {"approach_in", "bridge", "approach_out"};
   tc->n_route_edges = 3;
-  tc->route_edges = calloc(3, sizeof *tc->route_edges);
-  for (int i = 0; i < 3; i++) tc->route_edges[i] = strdup(edges[i]);
+  tc->route_edges = btw_calloc(NULL, 3, sizeof *tc->route_edges);
+  for (int i = 0; i < 3; i++) tc->route_edges[i] = btw_strdup(NULL, edges[i]);
   static const char *cls[] = {"heavy_truck", "light_truck", "sedan"};
   static const double share[] = {0.2, 0.2, 0.6};
   tc->n_classes = 3;
-  for (int i = 0; i < 3; i++) tc->class_vtype[i] = strdup(cls[i]), tc->class_share[i] = share[i];
+  for (int i = 0; i < 3; i++) tc->class_vtype[i] = btw_strdup(NULL, cls[i]), tc->class_share[i] = share[i];
   tc->boundary = boundary;
   tc->rule.periodic = boundary == BTW_BOUNDARY_PERIODIC;
   tc->occupancy = 0.30;

@@ -45,7 +45,7 @@ static int usage_error(const btw_cli *cli, const char *fmt, const char *arg) {
 int btw_cli_parse(btw_ctx *ctx, int argc, char **argv, btw_cli *cli, const btw_cli_opt *extra) {
   cli->input = cli->output = NULL;
   cli->have_seed = 0;
-  cli->sets = calloc((size_t)argc + 1, sizeof *cli->sets);
+  cli->sets = btw_calloc(ctx, (size_t)argc + 1, sizeof *cli->sets);
   cli->n_sets = 0;
   cli->help = 0;
   cli->force = 0;
@@ -130,13 +130,13 @@ int btw_cli_parse(btw_ctx *ctx, int argc, char **argv, btw_cli *cli, const btw_c
 }
 
 void btw_cli_free(btw_cli *cli) {
-  free(cli->sets);
+  btw_free(cli->sets);
   cli->sets = NULL;
 }
 
 int btw_app_load_study(btw_ctx *ctx, const btw_cli *cli, btw_config **cfg) {
   size_t n = cli->n_sets;
-  const char **sets = calloc(n + 1, sizeof *sets);
+  const char **sets = btw_calloc(ctx, n + 1, sizeof *sets);
   char seed_set[64];
   if (!sets) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   memcpy(sets, cli->sets, n * sizeof *sets);
@@ -145,7 +145,7 @@ int btw_app_load_study(btw_ctx *ctx, const btw_cli *cli, btw_config **cfg) {
     sets[n++] = seed_set;
   }
   int rc = btw_config_load(ctx, cli->input, sets, n, NULL, cfg);
-  free(sets);
+  btw_free(sets);
   if (rc) return rc;
   long seed = 1;
   rc = btw_cfg_long(ctx, *cfg, btw_config_root(*cfg), "seed", 1, 0, __LONG_MAX__, &seed);
@@ -160,13 +160,13 @@ int btw_app_load_study(btw_ctx *ctx, const btw_cli *cli, btw_config **cfg) {
 
 char *btw_app_output_dir(btw_ctx *ctx, const btw_cli *cli) {
   if (cli->output) return btw_strdup_printf(ctx, "%s", cli->output);
-  char *copy = strdup(cli->input ? cli->input : "btwsim");
+  char *copy = btw_strdup(ctx, cli->input ? cli->input : "btwsim");
   if (!copy) return NULL;
   char *base = basename(copy);
   char *dot = strrchr(base, '.');
   if (dot && dot != base) *dot = '\0';
   char *res = btw_strdup_printf(ctx, "%s.out", base);
-  free(copy);
+  btw_free(copy);
   return res;
 }
 

@@ -313,11 +313,11 @@ int btw_cmd_comfort(int argc, char **argv) {
 
 done:
   btw_comfort_reader_close(rd);
-  free(b.t);
+  btw_free(b.t);
   btw_comfort_destroy(c);
   btw_config_destroy(cfg);
-  free(outpath);
-  free(conf_text);
+  btw_free(outpath);
+  btw_free(conf_text);
   btw_cli_free(&cli);
   return rc ? btw_app_report(&ctx, "comfort") : BTW_EXIT_OK;
 }

@@ -58,7 +58,7 @@ static int add_numbers(btw_ctx *ctx, points *p, char *text, const char *where) {
                       btw_quote(q, sizeof q, t, BTW_QUOTE_MAX));
     if (p->n == p->cap) {
       size_t nc = p->cap ? 2 * p->cap : 64;
-      double *g = realloc(p->x, nc * sizeof *g);
+      double *g = btw_realloc(ctx, p->x, nc * sizeof *g);
       if (!g) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
       p->x = g, p->cap = nc;
     }
@@ -70,11 +70,11 @@ static int add_numbers(btw_ctx *ctx, points *p, char *text, const char *where) {
 static int read_points(btw_ctx *ctx, const char *at, const char *at_file, points *p) {
   int rc = 0;
   if (at) {
-    char *copy = strdup(at), where[96], q[64];
+    char *copy = btw_strdup(ctx, at), where[96], q[64];
     if (!copy) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
     snprintf(where, sizeof where, "--at '%s'", btw_quote(q, sizeof q, at, BTW_QUOTE_MAX));
     rc = add_numbers(ctx, p, copy, where);
-    free(copy);
+    btw_free(copy);
     if (rc) return rc;
   }
   if (at_file) {
@@ -110,7 +110,7 @@ static int check_points(btw_ctx *ctx, const btw_bridge *b, const points *p) {
 static int write_points(btw_ctx *ctx, const btw_bridge *b, const points *p, FILE *f) {
   const btw_modal *m = b->modal;
   size_t M = btw_modal_n_modes(m);
-  double *r = malloc(6 * (M ? M : 1) * sizeof *r);
+  double *r = btw_malloc(ctx, 6 * (M ? M : 1) * sizeof *r);
   if (!r) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   static const unsigned comp[3] = {BTW_COMP_W, BTW_COMP_V, BTW_COMP_T};
   fprintf(f,
@@ -127,7 +127,7 @@ static int write_points(btw_ctx *ctx, const btw_bridge *b, const points *p, FILE
       fputc('\n', f);
     }
   }
-  free(r);
+  btw_free(r);
   if (ferror(f)) return btw_fail(ctx, BTW_EIO, "writing modes_at.csv failed");
   return 0;
 }
@@ -154,7 +154,7 @@ static int write_tables(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_node 
     rc = pn && pm && pf ? btw_fe_export_tables(ctx, fe, modes, pn, pm, pf)
                         : (ctx->status ? ctx->status : BTW_ENOMEM);
   }
-  free(pn), free(pm), free(pf);
+  btw_free(pn), btw_free(pm), btw_free(pf);
   btw_fe_modes_destroy(modes);
   btw_fe_destroy(fe);
   return rc;
@@ -203,7 +203,7 @@ int btw_cmd_modes(int argc, char **argv) {
   }
   if (pts.n && (rc = check_points(&ctx, b, &pts))) goto done;
   dir = btw_app_output_dir(&ctx, &cli);
-  dump = btw_config_dump(cfg);
+  dump = btw_config_dump(&ctx, cfg);
   btw_provenance prov = {.command = "modes", .study_file = cli.input, .config_text = dump,
                          .seed = ctx.seed};
   if (!dir || (rc = btw_outdir_open(&ctx, dir, &prov, &od))) {
@@ -257,9 +257,9 @@ done:
   if (od) btw_outdir_abort(od, ctx.message);
   btw_bridge_destroy(b);
   btw_config_destroy(cfg);
-  free(dir);
-  free(dump);
-  free(pts.x);
+  btw_free(dir);
+  btw_free(dump);
+  btw_free(pts.x);
   btw_cli_free(&cli);
   return btw_app_report(&ctx, "modes");
 }

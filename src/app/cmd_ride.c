@@ -322,7 +322,7 @@ int btw_cmd_ride(int argc, char **argv) {
   if (!rc) rc = ride_budget(&j, &cli);
   if (!rc && !(outdir = btw_app_output_dir(&ctx, &cli))) rc = ctx.status ? ctx.status : BTW_ENOMEM;
   if (!rc) {
-    dump = btw_config_dump(j.cfg);
+    dump = btw_config_dump(&ctx, j.cfg);
     btw_provenance prov = {.command = "ride", .study_file = cli.input, .config_text = dump, .seed = ctx.seed};
     rc = btw_outdir_open(&ctx, outdir, &prov, &j.od);
   }
@@ -343,9 +343,9 @@ int btw_cmd_ride(int argc, char **argv) {
   btw_road_destroy(j.road);
   btw_vtypes_clear(&j.vts);
   btw_config_destroy(j.cfg);
-  free(j.vt_file);
-  free(outdir);
-  free(dump);
+  btw_free(j.vt_file);
+  btw_free(outdir);
+  btw_free(dump);
   btw_cli_free(&cli);
   return code;
 }

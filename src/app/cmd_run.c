@@ -247,7 +247,7 @@ static int read_prescribed(run_job *j) {
     char *path = NULL;
     if ((rc = btw_cfg_file(ctx, j->cfg, pr, "routes", &path))) return rc;
     rc = btw_config_read_plain(ctx, path, "SUMO route file", &routes);
-    free(path);
+    btw_free(path);
     if (rc) return rc;
   }
   size_t n = 0;
@@ -344,18 +344,18 @@ static int grow_fleet(btw_ctx *ctx, run_job *j, size_t need) {
   if (need <= j->n_ids) return 0;
   size_t cap = j->n_ids ? j->n_ids : 256;
   while (cap < need) cap *= 2;
-  btw_vehicle **m = realloc(j->model, cap * sizeof *m);
+  btw_vehicle **m = btw_realloc(ctx, j->model, cap * sizeof *m);
   if (m) j->model = m;
-  int *c = realloc(j->class_of, cap * sizeof *c);
+  int *c = btw_realloc(ctx, j->class_of, cap * sizeof *c);
   if (c) j->class_of = c;
-  double *l = realloc(j->last_seen, cap * sizeof *l);
+  double *l = btw_realloc(ctx, j->last_seen, cap * sizeof *l);
   if (l) j->last_seen = l;
   if (!m || !c || !l) return btw_fail(ctx, BTW_ENOMEM, "out of memory for %zu vehicles", cap);
   for (size_t i = j->n_ids; i < cap; i++) m[i] = NULL, c[i] = -1, l[i] = -INFINITY;
   j->n_ids = cap;
-  double (*w)[6] = realloc(j->wind.wrench, cap * sizeof *w);
+  double (*w)[6] = btw_realloc(ctx, j->wind.wrench, cap * sizeof *w);
   if (w) j->wind.wrench = w;
-  int *vi = realloc(j->wind.vt_index, cap * sizeof *vi);
+  int *vi = btw_realloc(ctx, j->wind.vt_index, cap * sizeof *vi);
   if (vi) j->wind.vt_index = vi;
   if (!w || !vi) return btw_fail(ctx, BTW_ENOMEM, "out of memory for %zu vehicles", cap);
   memset(w + j->wind.n_ids, 0, (cap - j->wind.n_ids) * sizeof *w);
@@ -396,7 +396,7 @@ static int ensure_inputs(run_job *j, size_t n) {
   if (n <= j->cap_in) return 0;
   size_t cap = j->cap_in ? j->cap_in : 256;
   while (cap < n) cap *= 2;
-  btw_solver_input *a = realloc(j->in, cap * sizeof *a), *b = realloc(j->all, cap * sizeof *b);
+  btw_solver_input *a = btw_realloc(j->ctx, j->in, cap * sizeof *a), *b = btw_realloc(j->ctx, j->all, cap * sizeof *b);
   if (a) j->in = a;
   if (b) j->all = b;
   if (!a || !b) return btw_fail(j->ctx, BTW_ENOMEM, "out of memory for %zu vehicles", cap);
@@ -438,10 +438,10 @@ static int push_frame(run_job *j, const btw_traffic_frame *f) {
   int rc;
   if (f->n > j->cap_f) {
     size_t cap = f->n * 2;
-    int *a = realloc(j->f_id, cap * sizeof *a), *b = realloc(j->f_lane, cap * sizeof *b);
+    int *a = btw_realloc(ctx, j->f_id, cap * sizeof *a), *b = btw_realloc(ctx, j->f_lane, cap * sizeof *b);
     if (a) j->f_id = a;
     if (b) j->f_lane = b;
-    double *c = realloc(j->f_s, cap * sizeof *c), *d = realloc(j->f_e, cap * sizeof *d);
+    double *c = btw_realloc(ctx, j->f_s, cap * sizeof *c), *d = btw_realloc(ctx, j->f_e, cap * sizeof *d);
     if (c) j->f_s = c;
     if (d) j->f_e = d;
     if (!a || !b || !c || !d) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
@@ -513,7 +513,7 @@ static int setup_wind(run_job *j) {
   }
   cls.types = types;
   rc = btw_wind_create(ctx, &j->wp, &j->sec, j->bridge, &cls, area, h, j->deck_start, &j->wind.w);
-  free(types);
+  btw_free(types);
   if (rc) return rc;
   btw_wind_set_road(j->wind.w, j->deck_start, j->road_length);
   if ((rc = btw_wind_field_check_duration(ctx, btw_wind_get_field(j->wind.w), span, btw_config_file(j->cfg))))
@@ -772,17 +772,17 @@ static void job_free(run_job *j) {
   btw_solver_destroy(j->solver);
   btw_kin_destroy(j->kin);
   for (size_t i = 0; i < j->n_ids; i++) btw_vehicle_destroy(j->model[i]);
-  free(j->model), free(j->class_of), free(j->last_seen);
+  btw_free(j->model), btw_free(j->class_of), btw_free(j->last_seen);
   for (size_t c = 0; c < j->n_classes; c++) btw_vehicle_destroy(j->proto[c]);
   btw_traffic_destroy(j->traffic);
   btw_traffic_config_clear(&j->tc);
   btw_wind_destroy(j->wind.w);
-  free(j->wind.wrench), free(j->wind.vt_index);
+  btw_free(j->wind.wrench), btw_free(j->wind.vt_index);
   btw_road_destroy(j->road);
   btw_bridge_destroy(j->bridge);
   btw_vtypes_clear(&j->vts);
-  free(j->vt_file), free(j->pv), free(j->pv_class), free(j->in), free(j->all);
-  free(j->f_id), free(j->f_lane), free(j->f_s), free(j->f_e);
+  btw_free(j->vt_file), btw_free(j->pv), btw_free(j->pv_class), btw_free(j->in), btw_free(j->all);
+  btw_free(j->f_id), btw_free(j->f_lane), btw_free(j->f_s), btw_free(j->f_e);
   btw_config_destroy(j->cfg);
 }
 
@@ -816,7 +816,7 @@ int btw_cmd_run(int argc, char **argv) {
   if (!rc) rc = run_budget(&j, &cli);
   if (!rc && !(outdir = btw_app_output_dir(&ctx, &cli))) rc = ctx.status ? ctx.status : BTW_ENOMEM;
   if (!rc) {
-    dump = btw_config_dump(j.cfg);
+    dump = btw_config_dump(&ctx, j.cfg);
     btw_provenance prov = {.command = "run", .study_file = cli.input, .config_text = dump, .seed = ctx.seed};
     rc = btw_outdir_open(&ctx, outdir, &prov, &j.od);
   }
@@ -865,8 +865,8 @@ int btw_cmd_run(int argc, char **argv) {
   }
   int code = btw_app_report(&ctx, "run");
   job_free(&j);
-  free(outdir);
-  free(dump);
+  btw_free(outdir);
+  btw_free(dump);
   btw_cli_free(&cli);
   return code;
 }

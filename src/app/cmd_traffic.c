@@ -296,10 +296,10 @@ int btw_cmd_traffic(int argc, char **argv) {
   job.tc.gui = gui;
   job.tc.use_traci = traci || gui;
   job.tc.verbose = ctx.verbosity >= BTW_VERBOSE;
-  if (collisions) job.tc.collision_output = strdup(collisions);
+  if (collisions) job.tc.collision_output = btw_strdup(&ctx, collisions);
   if (!rc && !(outdir = btw_app_output_dir(&ctx, &cli))) rc = ctx.status;
   if (!rc) {
-    dump = btw_config_dump(job.cfg);
+    dump = btw_config_dump(&ctx, job.cfg);
     btw_provenance prov = {.command = fundamental ? "traffic --fundamental" : "traffic",
                            .study_file = cli.input, .config_text = dump, .seed = ctx.seed};
     rc = btw_outdir_open(&ctx, outdir, &prov, &job.od);
@@ -317,8 +317,8 @@ int btw_cmd_traffic(int argc, char **argv) {
   int code = btw_app_report(&ctx, "traffic");
   btw_traffic_config_clear(&job.tc);
   btw_config_destroy(job.cfg);
-  free(outdir);
-  free(dump);
+  btw_free(outdir);
+  btw_free(dump);
   btw_cli_free(&cli);
   return code;
 }

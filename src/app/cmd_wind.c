@@ -148,7 +148,7 @@ static int write_outputs(wind_job *j, btw_outdir *od) {
     FILE *fm = btw_outdir_file(ctx, od, "modal.csv");
     if (!fm) return ctx->status ? ctx->status : BTW_EIO;
     size_t all = btw_wind_deck_n_modes(d);
-    double *fv = calloc(all, sizeof *fv);
+    double *fv = btw_calloc(ctx, all, sizeof *fv);
     if (!fv) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
     fprintf(fm, "# steady + buffeting modal wind forces (N*sqrt(kg)/kg = modal force of mass-normalised modes)\nt_s");
     for (size_t k = 0; k < nm; k++)
@@ -163,7 +163,7 @@ static int write_outputs(wind_job *j, btw_outdir *od) {
       for (size_t k = 0; k < nm; k++) fprintf(fm, ",%.6g", fv[k]);
       fprintf(fm, "\n");
     }
-    free(fv);
+    btw_free(fv);
   }
   return 0;
 }
@@ -191,7 +191,7 @@ int btw_cmd_wind(int argc, char **argv) {
     rc = ctx.status ? ctx.status : BTW_ENOMEM;
     goto done;
   }
-  dump = btw_config_dump(j.cfg);
+  dump = btw_config_dump(&ctx, j.cfg);
   btw_provenance prov = {.command = "wind", .study_file = cli.input, .config_text = dump, .seed = ctx.seed};
   if ((rc = btw_outdir_open(&ctx, dir, &prov, &od))) goto done;
   if ((rc = write_outputs(&j, od))) goto done;
@@ -214,7 +214,7 @@ done:
   btw_wind_destroy(j.wind);
   btw_bridge_destroy(j.bridge);
   btw_config_destroy(j.cfg);
-  free(dir), free(dump);
+  btw_free(dir), btw_free(dump);
   btw_cli_free(&cli);
   return btw_app_report(&ctx, "wind");
 }

@@ -104,12 +104,12 @@ void run_rec_destroy(run_recorder *r) {
     btw_comfort_destroy(r->slots[i].iso);
     btw_comfort_destroy(r->slots[i].paper);
   }
-  free(r->slots);
+  btw_free(r->slots);
   btw_comfort_destroy(r->proto_iso);
   btw_comfort_destroy(r->proto_paper);
-  for (size_t c = 0; c <= RUN_MAX_CLASSES; c++) free(r->cls[c].v);
-  free(r->rows);
-  free(r);
+  for (size_t c = 0; c <= RUN_MAX_CLASSES; c++) btw_free(r->cls[c].v);
+  btw_free(r->rows);
+  btw_free(r);
 }
 
 int run_rec_create(btw_ctx *ctx, const run_rec_params *p, btw_outdir *od, run_recorder **out) {
@@ -192,7 +192,7 @@ void run_rec_set_window(run_recorder *r, double t_record, double t_end) {
 /* ---- per substep ------------------------------------------------------------ */
 static int ensure_slots(btw_ctx *ctx, run_recorder *r, size_t n) {
   if (n <= r->n_slots) return 0;
-  rec_slot *g = realloc(r->slots, n * sizeof *g);
+  rec_slot *g = btw_realloc(ctx, r->slots, n * sizeof *g);
   if (!g) return btw_fail(ctx, BTW_ENOMEM, "out of memory for %zu vehicles", n);
   r->slots = g;
   for (size_t i = r->n_slots; i < n; i++) {
@@ -230,7 +230,7 @@ static int wants_history(run_recorder *r, int id) {
 static int add_class_row(btw_ctx *ctx, class_acc *a, const double v[8]) {
   if (a->n == a->cap) {
     size_t cap = a->cap ? 2 * a->cap : 64;
-    double *g = realloc(a->v, cap * 8 * sizeof *g);
+    double *g = btw_realloc(ctx, a->v, cap * 8 * sizeof *g);
     if (!g) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
     a->v = g, a->cap = cap;
   }
@@ -418,11 +418,12 @@ typedef struct class_stat {
   double mean[8], p95[8], max[8];
 } class_stat;
 
-static void class_stats(const class_acc *a, class_stat *st) {
+static int class_stats(btw_ctx *ctx, const class_acc *a, class_stat *st) {
   memset(st, 0, sizeof *st);
   st->n = a->n;
-  if (!a->n) return;
-  double *col = malloc(a->n * sizeof *col);
+  if (!a->n) return 0;
+  double *col = btw_malloc(ctx, a->n * sizeof *col);
+  if (!col) return BTW_ENOMEM;
   for (int c = 0; c < 8; c++) {
     double sum = 0;
     for (size_t i = 0; i < a->n; i++) col[i] = a->v[8 * i + c], sum += col[i];
@@ -437,7 +438,8 @@ static void class_stats(const class_acc *a, class_stat *st) {
       st->max[c] = col[a->n - 1];
     }
   }
-  free(col);
+  btw_free(col);
+  return 0;
 }
 
 int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run_info *info) {
@@ -464,7 +466,8 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
     for (int a = 0; a < 4; a++) fprintf(f, ",%s_%s_ms2", stat_names[st], axis_col[a]);
   fprintf(f, ",band_of_mean\n");
   class_stat cs[RUN_MAX_CLASSES + 1];
-  for (size_t c = 0; c <= RUN_MAX_CLASSES; c++) class_stats(&r->cls[c], &cs[c]);
+  for (size_t c = 0; c <= RUN_MAX_CLASSES; c++)
+    if (class_stats(ctx, &r->cls[c], &cs[c])) return ctx->status;
   for (size_t c = 0; c < r->p.n_classes; c++)
     for (int conv = 0; conv < 2; conv++) {
       const class_stat *st = &cs[c];

@@ -147,7 +147,7 @@ static int build_import(btw_ctx *ctx, const src *s, btw_modal **out) {
   const char *axes = NULL;
   btw_cfg_string(ctx, s->cfg, s->node, "axes", NULL, &axes);
   if (axes) {
-    axes_copy = strdup(axes);
+    axes_copy = btw_strdup(ctx, axes);
     if (!axes_copy) {
       rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
       goto done;
@@ -165,7 +165,7 @@ static int build_import(btw_ctx *ctx, const src *s, btw_modal **out) {
   }
   if (btw_cfg_has(s->node, "deckNodes")) {
     if ((rc = btw_cfg_list_(ctx, s->cfg, s->node, "deckNodes", &ids, &nids))) goto done;
-    lids = malloc((nids ? nids : 1) * sizeof *lids);
+    lids = btw_malloc(ctx, (nids ? nids : 1) * sizeof *lids);
     if (!lids) {
       rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
       goto done;
@@ -199,7 +199,7 @@ static int build_import(btw_ctx *ctx, const src *s, btw_modal **out) {
   rc = btw_modal_import(ctx, &o, out);
   if (rc) btw_fail_prefix(ctx, "%s:%d: <import> ", btw_config_file(s->cfg), btw_cfg_line(s->node));
 done:
-  free(fn), free(fm), free(ff), free(axes_copy), free(ids), free(lids);
+  btw_free(fn), btw_free(fm), btw_free(ff), btw_free(axes_copy), btw_free(ids), btw_free(lids);
   return rc;
 }
 
@@ -262,8 +262,8 @@ static int apply_selection(btw_ctx *ctx, const src *s, btw_modal *m) {
     return rc;
   if (btw_cfg_has(s->node, "list") && (rc = btw_cfg_list_(ctx, s->cfg, s->node, "list", &lst, &nl)))
     return rc;
-  size_t *ls = malloc((nl ? nl : 1) * sizeof *ls);
-  if (!ls) return free(lst), btw_fail(ctx, BTW_ENOMEM, "out of memory");
+  size_t *ls = btw_malloc(ctx, (nl ? nl : 1) * sizeof *ls);
+  if (!ls) return btw_free(lst), btw_fail(ctx, BTW_ENOMEM, "out of memory");
   for (size_t i = 0; i < nl; i++) {
     /* range first: converting 1e23 to size_t is undefined */
     if (!(lst[i] >= 1 && lst[i] <= 1e9 && lst[i] == floor(lst[i]))) {
@@ -271,7 +271,7 @@ static int apply_selection(btw_ctx *ctx, const src *s, btw_modal *m) {
                         "attribute 'list': entry %zu = %g: expected a mode number, a whole number "
                         "in [1, 1e9]",
                         i + 1, lst[i]);
-      free(ls), free(lst);
+      btw_free(ls), btw_free(lst);
       return rc;
     }
     ls[i] = (size_t)lst[i];
@@ -279,7 +279,7 @@ static int apply_selection(btw_ctx *ctx, const src *s, btw_modal *m) {
   btw_mode_selection sel = {.count = (size_t)count, .max_frequency_hz = fmax, .list = ls, .n_list = nl};
   rc = btw_modal_select(ctx, m, &sel);
   if (rc) btw_fail_prefix(ctx, "%s:%d: <modes> ", btw_config_file(s->cfg), btw_cfg_line(s->node));
-  free(ls), free(lst);
+  btw_free(ls), btw_free(lst);
   return rc;
 }
 
@@ -298,7 +298,7 @@ static int apply_damping(btw_ctx *ctx, const src *s, btw_modal *m, int generated
     size_t n = 0;
     if ((rc = btw_cfg_list_(ctx, s->cfg, s->node, "ratios", &z, &n))) return rc;
     rc = btw_modal_set_damping_ratios(ctx, m, z, n);
-    free(z);
+    btw_free(z);
     if (rc) btw_fail_prefix(ctx, "%s:%d: <damping> ", btw_config_file(s->cfg), btw_cfg_line(s->node));
     return rc;
   }
@@ -367,11 +367,11 @@ static int main_span_middle(btw_ctx *ctx, const src *gen, int which, btw_bridge 
   double *spans = NULL;
   size_t ns = 0;
   int rc = btw_cfg_list_(ctx, gen->cfg, gen->node, "spans", &spans, &ns);
-  if (rc || ns == 0) return free(spans), rc;
+  if (rc || ns == 0) return btw_free(spans), rc;
   long main_span = 0;
   if (btw_cfg_has(gen->node, "mainSpan") &&
       (rc = btw_cfg_long(ctx, gen->cfg, gen->node, "mainSpan", 1, 1, (long)ns, &main_span)))
-    return free(spans), rc;
+    return btw_free(spans), rc;
   size_t k = 0;
   if (main_span > 0)
     k = (size_t)main_span - 1;
@@ -381,16 +381,16 @@ static int main_span_middle(btw_ctx *ctx, const src *gen, int which, btw_bridge 
   double x0 = 0;
   for (size_t i = 0; i < k; i++) x0 += spans[i];
   b->main_span_mid_m = x0 + 0.5 * spans[k];
-  free(spans);
+  btw_free(spans);
   return 0;
 }
 
 void btw_bridge_destroy(btw_bridge *b) {
   if (!b) return;
-  free(b->name);
-  free(b->description_file);
+  btw_free(b->name);
+  btw_free(b->description_file);
   btw_modal_destroy(b->modal);
-  free(b);
+  btw_free(b);
 }
 
 static const char *const sources[] = {"modal", "import", "girder", "cableStayed"};
@@ -430,7 +430,7 @@ static int resolve_file(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_node 
     *fcfg = NULL, *fnode = NULL;
   }
   if (path_out) *path_out = path;
-  else free(path);
+  else btw_free(path);
   return rc;
 }
 
@@ -439,17 +439,17 @@ int btw_bridge_from_config(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_no
   *out = NULL;
   btw_config *fcfg = NULL;
   const btw_cfg_node *fnode = NULL;
-  btw_bridge *b = calloc(1, sizeof *b);
+  btw_bridge *b = btw_calloc(ctx, 1, sizeof *b);
   if (!b) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   int rc = resolve_file(ctx, cfg, node, &fcfg, &fnode, &b->description_file);
   if (rc) goto done;
-  if (!b->description_file) b->description_file = strdup(btw_config_file(cfg));
+  if (!b->description_file) b->description_file = btw_strdup(ctx, btw_config_file(cfg));
   int n_inline = 0;
   for (int i = 0; i < 4; i++) n_inline += btw_cfg_child(node, sources[i]) != NULL;
   const char *name = NULL;
   btw_cfg_string(ctx, cfg, node, "name", NULL, &name);
   if (!name && fnode) btw_cfg_string(ctx, fcfg, fnode, "name", NULL, &name);
-  b->name = strdup(name ? name : "bridge");
+  b->name = btw_strdup(ctx, name ? name : "bridge");
   src s[4];
   int which = -1, count = 0;
   char names[128] = "";
@@ -474,7 +474,7 @@ int btw_bridge_from_config(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_no
     char *mf = NULL;
     if ((rc = btw_cfg_file(ctx, s[0].cfg, s[0].node, "file", &mf))) goto done;
     rc = btw_modal_read(ctx, mf, &b->modal);
-    free(mf);
+    btw_free(mf);
   } else if (which == 1) {
     rc = build_import(ctx, &s[1], &b->modal);
   } else {
@@ -507,7 +507,7 @@ int btw_bridge_from_config(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_no
     char *net = NULL;
     if ((rc = btw_cfg_file(ctx, sd.cfg, sd.node, "net", &net))) goto done;
     rc = btw_deck_check_net(ctx, &b->deck, net);
-    free(net);
+    btw_free(net);
     if (rc) goto done;
   }
 done:
@@ -597,6 +597,6 @@ int btw_bridge_load_default(btw_ctx *ctx, btw_bridge **out) {
   char *p = btw_strdup_printf(ctx, "%s/configs/bridges/jinyu.xml", btw_data_dir());
   if (!p) return ctx->status ? ctx->status : BTW_ENOMEM;
   int rc = btw_bridge_load(ctx, p, NULL, 0, out);
-  free(p);
+  btw_free(p);
   return rc;
 }

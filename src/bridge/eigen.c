@@ -24,9 +24,9 @@
 
 void btw_fe_modes_destroy(btw_fe_modes *m) {
   if (!m) return;
-  free(m->omega2);
-  free(m->phi);
-  free(m);
+  btw_free(m->omega2);
+  btw_free(m->phi);
+  btw_free(m);
 }
 
 /* y = A x for the symmetric matrix stored as its upper triangle. */
@@ -43,20 +43,20 @@ static void symv(const btw_fe *fe, const double *v, const double *x, double *y) 
 
 int btw_eigen_dense_(btw_ctx *ctx, btw_fe *fe, size_t nm, btw_fe_modes *out) {
   size_t n = fe->n_eq;
-  double *a = calloc(n * n, sizeof *a), *b = calloc(n * n, sizeof *b);
-  double *w = malloc(n * sizeof *w);
-  lapack_int *ifail = malloc(n * sizeof *ifail);
+  double *a = btw_calloc(ctx, n * n, sizeof *a), *b = btw_calloc(ctx, n * n, sizeof *b);
+  double *w = btw_malloc(ctx, n * sizeof *w);
+  lapack_int *ifail = btw_malloc(ctx, n * sizeof *ifail);
   if (!a || !b || !w || !ifail) {
-    free(a), free(b), free(w), free(ifail);
+    btw_free(a), btw_free(b), btw_free(w), btw_free(ifail);
     return btw_fail(ctx, BTW_ENOMEM, "dense eigensolver: out of memory for %zu equations", n);
   }
   /* Symmetric Jacobi scaling S K S, S M S with S = diag(K)^-1/2: rotations
    * and translations (and stiff springs) then have comparable scales, which
    * keeps the Cholesky-based reduction of dsygvx accurate for the low modes.
    * Eigenvalues are unchanged; φ = S φ̃. */
-  double *sc = malloc(n * sizeof *sc);
+  double *sc = btw_malloc(ctx, n * sizeof *sc);
   if (!sc) {
-    free(a), free(b), free(w), free(ifail);
+    btw_free(a), btw_free(b), btw_free(w), btw_free(ifail);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   }
   for (size_t c = 0; c < n; c++) sc[c] = 1 / sqrt(fe->kv[fe->cp[c + 1] - 1]);
@@ -71,12 +71,12 @@ int btw_eigen_dense_(btw_ctx *ctx, btw_fe *fe, size_t nm, btw_fe_modes *out) {
                                    (lapack_int)n, b, (lapack_int)n, 0, 0, 1, (lapack_int)nm,
                                    2 * LAPACKE_dlamch('S'), &found, w, out->phi, (lapack_int)n,
                                    ifail);
-  free(a), free(b), free(ifail);
+  btw_free(a), btw_free(b), btw_free(ifail);
   for (size_t k = 0; k < (size_t)found && k < nm; k++)
     for (size_t i = 0; i < n; i++) out->phi[k * n + i] *= sc[i];
-  free(sc);
+  btw_free(sc);
   if (info != 0 || (size_t)found != nm) {
-    free(w);
+    btw_free(w);
     if (info > (lapack_int)n)
       return btw_fail(ctx, BTW_ENUMERIC,
                       "dense eigensolver: the mass matrix is not positive definite (a DOF without "
@@ -85,7 +85,7 @@ int btw_eigen_dense_(btw_ctx *ctx, btw_fe *fe, size_t nm, btw_fe_modes *out) {
                     (int)info);
   }
   memcpy(out->omega2, w, nm * sizeof *w);
-  free(w);
+  btw_free(w);
   return 0;
 }
 
@@ -101,7 +101,7 @@ int btw_eigen_sparse_(btw_ctx *ctx, btw_fe *fe, size_t nm, btw_fe_modes *out) {
   cholmod_start(&cc);
   cc.print = 0;
   cc.error_handler = NULL;
-  double *av = malloc(fe->nnz * sizeof *av);
+  double *av = btw_malloc(ctx, fe->nnz * sizeof *av);
   if (!av) {
     cholmod_finish(&cc);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
@@ -126,7 +126,7 @@ int btw_eigen_sparse_(btw_ctx *ctx, btw_fe *fe, size_t nm, btw_fe_modes *out) {
                   "mechanism or an unsupported rigid-body motion)");
     cholmod_free_factor(&L, &cc);
     cholmod_finish(&cc);
-    free(av);
+    btw_free(av);
     return rc;
   }
   cholmod_dense *B = cholmod_allocate_dense(n, 1, n, CHOLMOD_REAL, &cc);
@@ -141,17 +141,17 @@ int btw_eigen_sparse_(btw_ctx *ctx, btw_fe *fe, size_t nm, btw_fe_modes *out) {
                   "sparse eigensolver: %zu modes requested but only %zu DOFs carry mass", nm, n_mass);
     cholmod_free_factor(&L, &cc);
     cholmod_finish(&cc);
-    free(av);
+    btw_free(av);
     return rc;
   }
   a_int nev = (a_int)nm, ncv = (a_int)(2 * nm + 20 < n_mass ? 2 * nm + 20 : n_mass);
   a_int lworkl = ncv * (ncv + 8), ido = 0, info = 0;
   a_int iparam[11] = {0}, ipntr[11] = {0};
   iparam[0] = 1, iparam[2] = 3000, iparam[6] = 3;
-  double *resid = calloc(n, sizeof *resid), *v = malloc(n * (size_t)ncv * sizeof *v);
-  double *workd = malloc(3 * n * sizeof *workd), *workl = malloc((size_t)lworkl * sizeof *workl);
-  double *d = malloc((size_t)nev * sizeof *d);
-  a_int *select = calloc((size_t)ncv, sizeof *select);
+  double *resid = btw_calloc(ctx, n, sizeof *resid), *v = btw_malloc(ctx, n * (size_t)ncv * sizeof *v);
+  double *workd = btw_malloc(ctx, 3 * n * sizeof *workd), *workl = btw_malloc(ctx, (size_t)lworkl * sizeof *workl);
+  double *d = btw_malloc(ctx, (size_t)nev * sizeof *d);
+  a_int *select = btw_calloc(ctx, (size_t)ncv, sizeof *select);
   if (!B || !resid || !v || !workd || !workl || !d || !select) {
     rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
     goto done;
@@ -209,7 +209,7 @@ done:
   cholmod_free_dense(&E, &cc);
   cholmod_free_factor(&L, &cc);
   cholmod_finish(&cc);
-  free(av), free(resid), free(v), free(workd), free(workl), free(d), free(select);
+  btw_free(av), btw_free(resid), btw_free(v), btw_free(workd), btw_free(workl), btw_free(d), btw_free(select);
   return rc;
 }
 
@@ -248,9 +248,9 @@ typedef struct probe {
   double weight;
 } probe;
 
-static probe *make_probes(const btw_fe *fe, size_t *np) {
+static probe *make_probes(btw_ctx *ctx, const btw_fe *fe, size_t *np) {
   size_t n = 4 * fe->n_deck + 3 * fe->n_nodes, q = 0;
-  probe *pr = malloc((n ? n : 1) * sizeof *pr);
+  probe *pr = btw_malloc(ctx, (n ? n : 1) * sizeof *pr);
   if (!pr) return NULL;
   static const int deck_dofs[4] = {2, 1, 3, 0};
   for (size_t j = 0; j < fe->n_deck; j++)
@@ -331,17 +331,17 @@ static int canonical_group(const btw_fe *fe, btw_fe_modes *m, size_t k0, size_t 
 
 static int canonicalise(btw_ctx *ctx, btw_fe *fe, btw_fe_modes *m, size_t nm_keep) {
   size_t np = 0, n = m->n_eq, nm = m->n_modes;
-  probe *pr = make_probes(fe, &np);
+  probe *pr = make_probes(ctx, fe, &np);
   size_t pmax = 1;
   for (size_t k = 0, k1; k < nm; k = k1) {
     for (k1 = k + 1; k1 < nm && m->omega2[k1] - m->omega2[k1 - 1] <= GROUP_TOL * m->omega2[k1 - 1]; k1++)
       ;
     if (k1 - k > pmax) pmax = k1 - k;
   }
-  double *work = malloc((pmax * pmax + 2 * pmax) * sizeof *work);
-  double *tmp = malloc(pmax * n * sizeof *tmp);
+  double *work = btw_malloc(ctx, (pmax * pmax + 2 * pmax) * sizeof *work);
+  double *tmp = btw_malloc(ctx, pmax * n * sizeof *tmp);
   if (!pr || !work || !tmp) {
-    free(pr), free(work), free(tmp);
+    btw_free(pr), btw_free(work), btw_free(tmp);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   }
   for (size_t k = 0, k1; k < nm; k = k1) {
@@ -366,7 +366,7 @@ static int canonicalise(btw_ctx *ctx, btw_fe *fe, btw_fe_modes *m, size_t nm_kee
                  k + 1, k1, sqrt(m->omega2[k]) / (2 * M_PI));
     }
   }
-  free(pr), free(work), free(tmp);
+  btw_free(pr), btw_free(work), btw_free(tmp);
   return 0;
 }
 
@@ -386,11 +386,11 @@ int btw_fe_solve(btw_ctx *ctx, btw_fe *fe, size_t nm, int method, btw_fe_modes *
   for (size_t c = 0; c < n; c++) n_mass += fe->mv[fe->cp[c + 1] - 1] > 0;
   size_t ns = nm;
   while (ns < nm + 2 && ns < n && ns + 1 < n_mass) ns++;
-  btw_fe_modes *m = calloc(1, sizeof *m);
+  btw_fe_modes *m = btw_calloc(ctx, 1, sizeof *m);
   if (!m) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   m->n_eq = n, m->n_modes = ns, m->method = method;
-  m->omega2 = malloc(ns * sizeof *m->omega2);
-  m->phi = malloc(n * ns * sizeof *m->phi);
+  m->omega2 = btw_malloc(ctx, ns * sizeof *m->omega2);
+  m->phi = btw_malloc(ctx, n * ns * sizeof *m->phi);
   if (!m->omega2 || !m->phi) {
     btw_fe_modes_destroy(m);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory for %zu modes of %zu equations", ns, n);
@@ -409,7 +409,7 @@ int btw_fe_solve(btw_ctx *ctx, btw_fe *fe, size_t nm, int method, btw_fe_modes *
     return rc;
   }
   /* Mass-normalise (the solvers already do; this removes their rounding). */
-  double *mx = malloc(n * sizeof *mx);
+  double *mx = btw_malloc(ctx, n * sizeof *mx);
   if (!mx) {
     btw_fe_modes_destroy(m);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
@@ -418,7 +418,7 @@ int btw_fe_solve(btw_ctx *ctx, btw_fe *fe, size_t nm, int method, btw_fe_modes *
     double *p = m->phi + k * n;
     if (!(m->omega2[k] > 0)) {
       double w2 = m->omega2[k];
-      free(mx);
+      btw_free(mx);
       btw_fe_modes_destroy(m);
       return btw_fail(ctx, BTW_ENUMERIC,
                       "mode %zu has omega^2 = %g <= 0: the model has a mechanism (check supports)",
@@ -436,7 +436,7 @@ int btw_fe_solve(btw_ctx *ctx, btw_fe *fe, size_t nm, int method, btw_fe_modes *
     double f = 1 / sqrt(s);
     for (size_t i = 0; i < n; i++) p[i] *= f;
   }
-  free(mx);
+  btw_free(mx);
   /* the sign and, for equal frequencies, the basis by a fixed rule */
   if ((rc = canonicalise(ctx, fe, m, nm))) {
     btw_fe_modes_destroy(m);
@@ -450,7 +450,7 @@ int btw_fe_solve(btw_ctx *ctx, btw_fe *fe, size_t nm, int method, btw_fe_modes *
 
 double btw_fe_orthonormality(btw_ctx *ctx, btw_fe *fe, const btw_fe_modes *modes) {
   size_t n = modes->n_eq, nm = modes->n_modes;
-  double *mp = malloc(n * nm * sizeof *mp), worst = 0;
+  double *mp = btw_malloc(ctx, n * nm * sizeof *mp), worst = 0;
   if (!mp) return btw_fail(ctx, BTW_ENOMEM, "out of memory"), INFINITY;
   for (size_t k = 0; k < nm; k++) symv(fe, fe->mv, modes->phi + k * n, mp + k * n);
   for (size_t a = 0; a < nm; a++)
@@ -459,7 +459,7 @@ double btw_fe_orthonormality(btw_ctx *ctx, btw_fe *fe, const btw_fe_modes *modes
       for (size_t i = 0; i < n; i++) s += modes->phi[a * n + i] * mp[b * n + i];
       worst = fmax(worst, fabs(s - (a == b)));
     }
-  free(mp);
+  btw_free(mp);
   return worst;
 }
 
@@ -486,11 +486,11 @@ int btw_fe_modal(btw_ctx *ctx, btw_fe *fe, const btw_fe_modes *modes, btw_modal 
   }
   unsigned comps = BTW_COMP_WVT | (slopes ? BTW_COMP_DW | BTW_COMP_DV : 0);
   size_t nc = slopes ? 5 : 3;
-  double *x = malloc(n * sizeof *x), *tab = malloc(n * nc * nm * sizeof *tab);
-  double *f = malloc(nm * sizeof *f);
-  int *type = malloc(nm * sizeof *type);
+  double *x = btw_malloc(ctx, n * sizeof *x), *tab = btw_malloc(ctx, n * nc * nm * sizeof *tab);
+  double *f = btw_malloc(ctx, nm * sizeof *f);
+  int *type = btw_malloc(ctx, nm * sizeof *type);
   if (!x || !tab || !f || !type) {
-    free(x), free(tab), free(f), free(type);
+    btw_free(x), btw_free(tab), btw_free(f), btw_free(type);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   }
   for (size_t j = 0; j < n; j++) x[j] = fe->xyz[3 * fe->deck[j]] - fe->deck_x0;
@@ -521,7 +521,7 @@ int btw_fe_modal(btw_ctx *ctx, btw_fe *fe, const btw_fe_modes *modes, btw_modal 
   btw_modal_spec s = {.n_nodes = n, .n_modes = nm, .comps = comps, .x = x, .table = tab,
                       .freq_hz = f, .type = type, .radius_m = r};
   int rc = btw_modal_create(ctx, &s, NULL, out);
-  free(x), free(tab), free(f), free(type);
+  btw_free(x), btw_free(tab), btw_free(f), btw_free(type);
   return rc;
 }
 

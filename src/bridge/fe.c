@@ -26,7 +26,7 @@
   do {                                                                        \
     if ((n) == (cap)) {                                                       \
       size_t nc_ = (cap) ? 2 * (cap) : 16;                                    \
-      void *p_ = realloc((arr), nc_ * sizeof *(arr));                         \
+      void *p_ = btw_realloc(ctx, (arr), nc_ * sizeof *(arr));                         \
       if (!p_) return btw_fail((ctx), BTW_ENOMEM, "out of memory");           \
       (arr) = p_;                                                             \
       (cap) = nc_;                                                            \
@@ -35,15 +35,15 @@
 
 static void invalidate(btw_fe *fe) {
   fe->numbered = 0;
-  free(fe->eq), fe->eq = NULL;
-  free(fe->cp), fe->cp = NULL;
-  free(fe->ri), fe->ri = NULL;
-  free(fe->kv), fe->kv = NULL;
-  free(fe->mv), fe->mv = NULL;
+  btw_free(fe->eq), fe->eq = NULL;
+  btw_free(fe->cp), fe->cp = NULL;
+  btw_free(fe->ri), fe->ri = NULL;
+  btw_free(fe->kv), fe->kv = NULL;
+  btw_free(fe->mv), fe->mv = NULL;
 }
 
 int btw_fe_create(btw_ctx *ctx, int mass_kind, btw_fe **out) {
-  *out = calloc(1, sizeof **out);
+  *out = btw_calloc(ctx, 1, sizeof **out);
   if (!*out) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   (*out)->mass_kind = mass_kind;
   (*out)->deck_radius = 1.0;
@@ -53,15 +53,15 @@ int btw_fe_create(btw_ctx *ctx, int mass_kind, btw_fe **out) {
 void btw_fe_destroy(btw_fe *fe) {
   if (!fe) return;
   invalidate(fe);
-  free(fe->xyz);
-  free(fe->fixed);
-  free(fe->master);
-  free(fe->pmass);
-  free(fe->beams);
-  free(fe->cables);
-  free(fe->springs);
-  free(fe->deck);
-  free(fe);
+  btw_free(fe->xyz);
+  btw_free(fe->fixed);
+  btw_free(fe->master);
+  btw_free(fe->pmass);
+  btw_free(fe->beams);
+  btw_free(fe->cables);
+  btw_free(fe->springs);
+  btw_free(fe->deck);
+  btw_free(fe);
 }
 
 long btw_fe_node(btw_ctx *ctx, btw_fe *fe, double x, double y, double z) {
@@ -69,13 +69,13 @@ long btw_fe_node(btw_ctx *ctx, btw_fe *fe, double x, double y, double z) {
     return btw_fail(ctx, BTW_EINVAL, "node (%g, %g, %g): coordinates must be finite", x, y, z);
   if (fe->n_nodes == fe->cap_nodes) {
     size_t nc = fe->cap_nodes ? 2 * fe->cap_nodes : 64;
-    double *a = realloc(fe->xyz, 3 * nc * sizeof *a);
+    double *a = btw_realloc(ctx, fe->xyz, 3 * nc * sizeof *a);
     if (a) fe->xyz = a;
-    unsigned *b = realloc(fe->fixed, nc * sizeof *b);
+    unsigned *b = btw_realloc(ctx, fe->fixed, nc * sizeof *b);
     if (b) fe->fixed = b;
-    long *c = realloc(fe->master, nc * sizeof *c);
+    long *c = btw_realloc(ctx, fe->master, nc * sizeof *c);
     if (c) fe->master = c;
-    double *d = realloc(fe->pmass, 4 * nc * sizeof *d);
+    double *d = btw_realloc(ctx, fe->pmass, 4 * nc * sizeof *d);
     if (d) fe->pmass = d;
     if (!a || !b || !c || !d) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
     fe->cap_nodes = nc;
@@ -219,10 +219,10 @@ int btw_fe_set_deck(btw_ctx *ctx, btw_fe *fe, const long *nodes, size_t n, doubl
     if (i && !(fe->xyz[3 * nodes[i]] > fe->xyz[3 * nodes[i - 1]]))
       return btw_fail(ctx, BTW_EINVAL, "deck node %ld: x must increase along the deck", nodes[i]);
   }
-  long *d = malloc(n * sizeof *d);
+  long *d = btw_malloc(ctx, n * sizeof *d);
   if (!d) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   memcpy(d, nodes, n * sizeof *d);
-  free(fe->deck);
+  btw_free(fe->deck);
   fe->deck = d;
   fe->n_deck = n;
   fe->deck_x0 = x0;
@@ -235,8 +235,8 @@ size_t btw_fe_n_nodes(const btw_fe *fe) { return fe->n_nodes; }
 int btw_fe_number_(btw_ctx *ctx, btw_fe *fe) {
   (void)ctx;
   if (fe->numbered) return 0;
-  free(fe->eq);
-  fe->eq = malloc(6 * (fe->n_nodes ? fe->n_nodes : 1) * sizeof *fe->eq);
+  btw_free(fe->eq);
+  fe->eq = btw_malloc(ctx, 6 * (fe->n_nodes ? fe->n_nodes : 1) * sizeof *fe->eq);
   if (!fe->eq) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   size_t n = 0;
   for (size_t j = 0; j < fe->n_nodes; j++)
@@ -475,25 +475,25 @@ int btw_fe_assemble_(btw_ctx *ctx, btw_fe *fe) {
     rc = scatter(ctx, fe, &l, &node, 1, NULL, &m[0][0]);
   }
   if (rc) {
-    free(l.t);
+    btw_free(l.t);
     return rc;
   }
   /* every equation gets a diagonal entry, so the pattern is complete */
   for (size_t i = 0; i < fe->n_eq && !rc; i++) rc = push(ctx, &l, (long)i, (long)i, 0, 0);
   if (rc) {
-    free(l.t);
+    btw_free(l.t);
     return rc;
   }
   qsort(l.t, l.n, sizeof *l.t, cmp_trip);
   size_t nnz = 0;
   for (size_t i = 0; i < l.n; i++)
     if (i == 0 || l.t[i].r != l.t[i - 1].r || l.t[i].c != l.t[i - 1].c) nnz++;
-  fe->cp = calloc(fe->n_eq + 1, sizeof *fe->cp);
-  fe->ri = malloc(nnz * sizeof *fe->ri);
-  fe->kv = calloc(nnz, sizeof *fe->kv);
-  fe->mv = calloc(nnz, sizeof *fe->mv);
+  fe->cp = btw_calloc(ctx, fe->n_eq + 1, sizeof *fe->cp);
+  fe->ri = btw_malloc(ctx, nnz * sizeof *fe->ri);
+  fe->kv = btw_calloc(ctx, nnz, sizeof *fe->kv);
+  fe->mv = btw_calloc(ctx, nnz, sizeof *fe->mv);
   if (!fe->cp || !fe->ri || !fe->kv || !fe->mv) {
-    free(l.t);
+    btw_free(l.t);
     invalidate(fe);
     fe->numbered = 0;
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
@@ -510,7 +510,7 @@ int btw_fe_assemble_(btw_ctx *ctx, btw_fe *fe) {
   }
   for (size_t c = 0; c < fe->n_eq; c++) fe->cp[c + 1] += fe->cp[c];
   fe->nnz = nnz;
-  free(l.t);
+  btw_free(l.t);
   /* A free DOF without stiffness makes K singular: name it. */
   for (size_t c = 0; c < fe->n_eq; c++) {
     double d = fe->kv[fe->cp[c + 1] - 1]; /* the diagonal is the last entry */

@@ -33,7 +33,7 @@ int btw_cfg_list_(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_node *node,
   btw_cfg_string(ctx, cfg, node, attr, NULL, &s);
   if (!s) return btw_cfg_fail(ctx, cfg, node, "attribute '%s' is required", attr);
   size_t cap = 8;
-  double *a = malloc(cap * sizeof *a);
+  double *a = btw_malloc(ctx, cap * sizeof *a);
   if (!a) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   const char *p = s;
   for (;;) {
@@ -42,12 +42,12 @@ int btw_cfg_list_(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_node *node,
     char *end;
     double x = strtod(p, &end);
     if (end == p || !isfinite(x)) {
-      free(a);
+      btw_free(a);
       return btw_cfg_fail(ctx, cfg, node, "attribute '%s' = '%s': expected a list of numbers", attr, s);
     }
     if (*n == cap) {
-      double *b = realloc(a, 2 * cap * sizeof *b);
-      if (!b) return free(a), btw_fail(ctx, BTW_ENOMEM, "out of memory");
+      double *b = btw_realloc(ctx, a, 2 * cap * sizeof *b);
+      if (!b) return btw_free(a), btw_fail(ctx, BTW_ENOMEM, "out of memory");
       a = b, cap *= 2;
     }
     a[(*n)++] = x;
@@ -135,23 +135,23 @@ int btw_gen_girder_(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_node *nod
   btw_section s;
   int rc;
   if ((rc = btw_cfg_list_(ctx, cfg, node, "spans", &spans, &ns))) return rc;
-  if ((rc = check_spans(ctx, cfg, node, spans, ns))) return free(spans), rc;
-  if (ns == 0) return free(spans), btw_cfg_fail(ctx, cfg, node, "attribute 'spans': no span given");
+  if ((rc = check_spans(ctx, cfg, node, spans, ns))) return btw_free(spans), rc;
+  if (ns == 0) return btw_free(spans), btw_cfg_fail(ctx, cfg, node, "attribute 'spans': no span given");
   if ((rc = btw_cfg_long(ctx, cfg, node, "elementsPerSpan", 20, 2, 100000, &per)) ||
       (rc = read_section(ctx, cfg, node, o->timoshenko, &s)) ||
       (rc = check_deck_mass(ctx, cfg, node, &s))) {
-    free(spans);
+    btw_free(spans);
     return rc;
   }
   if ((double)ns * (double)per > ELEMENTS_MAX) {
-    free(spans);
+    btw_free(spans);
     return btw_cfg_fail(ctx, cfg, node, "%zu spans of %ld elements: at most %d elements in all",
                         ns, per, ELEMENTS_MAX);
   }
   for (size_t i = 0; i < ns; i++)
     if (spans[i] / (double)per < element_min(&s)) {
       double v = spans[i];
-      free(spans);
+      btw_free(spans);
       return btw_cfg_fail(ctx, cfg, node,
                           "span %zu = %g m of %ld elements: elements of %g m are shorter than "
                           "%g m (1 mm, and 1/1000 of the section's radius of gyration): the FE "
@@ -159,11 +159,11 @@ int btw_gen_girder_(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_node *nod
                           i + 1, v, per, v / (double)per, element_min(&s));
     }
   btw_fe *fe = NULL;
-  if ((rc = btw_fe_create(ctx, o->mass_kind, &fe))) return free(spans), rc;
+  if ((rc = btw_fe_create(ctx, o->mass_kind, &fe))) return btw_free(spans), rc;
   size_t nn = ns * (size_t)per + 1;
-  long *deck = malloc(nn * sizeof *deck);
+  long *deck = btw_malloc(ctx, nn * sizeof *deck);
   if (!deck) {
-    free(spans), btw_fe_destroy(fe);
+    btw_free(spans), btw_fe_destroy(fe);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   }
   double x0 = 0;
@@ -182,7 +182,7 @@ int btw_gen_girder_(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_node *nod
   }
   double r = s.mass > 0 && s.mass_inertia > 0 ? sqrt(s.mass_inertia / s.mass) : 1.0;
   if (!rc) rc = btw_fe_set_deck(ctx, fe, deck, q, 0, r);
-  free(deck), free(spans);
+  btw_free(deck), btw_free(spans);
   if (rc) {
     btw_fe_destroy(fe);
     return fail_fe(ctx, cfg, node), rc;
@@ -312,7 +312,7 @@ int btw_gen_cable_stayed_(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_nod
     }
   }
   for (const btw_cfg_node *s = btw_cfg_child(node, "section"); s; s = btw_cfg_next(s, "section")) {
-    cs_section *g = realloc(secs, (nsec + 1) * sizeof *g);
+    cs_section *g = btw_realloc(ctx, secs, (nsec + 1) * sizeof *g);
     if (!g) {
       rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
       goto done;
@@ -377,10 +377,10 @@ int btw_gen_cable_stayed_(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_nod
   /* deck spine */
   size_t cap = 1;
   for (size_t i = 0; i < ns; i++) cap += (size_t)ceil(spans[i] / h);
-  m.xs = malloc(cap * sizeof *m.xs);
-  m.deck = malloc(cap * sizeof *m.deck);
-  m.anchor[0] = malloc(cap * sizeof(long));
-  m.anchor[1] = malloc(cap * sizeof(long));
+  m.xs = btw_malloc(ctx, cap * sizeof *m.xs);
+  m.deck = btw_malloc(ctx, cap * sizeof *m.deck);
+  m.anchor[0] = btw_malloc(ctx, cap * sizeof(long));
+  m.anchor[1] = btw_malloc(ctx, cap * sizeof(long));
   if (!m.xs || !m.deck || !m.anchor[0] || !m.anchor[1]) {
     rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
     goto done;
@@ -415,10 +415,10 @@ int btw_gen_cable_stayed_(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_nod
   }
   /* towers */
   size_t nz = 3 + (size_t)per_side;
-  double *zs = malloc(nz * sizeof *zs);
-  long *ids = malloc(2 * nz * sizeof *ids);
+  double *zs = btw_malloc(ctx, nz * sizeof *zs);
+  long *ids = btw_malloc(ctx, 2 * nz * sizeof *ids);
   if (!zs || !ids) {
-    free(zs), free(ids);
+    btw_free(zs), btw_free(ids);
     rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
     goto done;
   }
@@ -488,7 +488,7 @@ int btw_gen_cable_stayed_(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_nod
       }
     }
   }
-  free(zs), free(ids);
+  btw_free(zs), btw_free(ids);
   if (rc) goto done;
   {
     double r = 0.5 * planes;
@@ -500,7 +500,7 @@ int btw_gen_cable_stayed_(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_nod
 done:
   if (rc && m.fe && !ctx->message[0]) btw_fail(ctx, rc, "building the cable-stayed model failed");
   btw_fe_destroy(m.fe);
-  free(m.xs), free(m.deck), free(m.anchor[0]), free(m.anchor[1]);
-  free(spans), free(bear), free(secs);
+  btw_free(m.xs), btw_free(m.deck), btw_free(m.anchor[0]), btw_free(m.anchor[1]);
+  btw_free(spans), btw_free(bear), btw_free(secs);
   return rc;
 }

@@ -58,7 +58,7 @@ typedef struct table {
 } table;
 
 static void table_free(table *t) {
-  free(t->v), free(t->nf), free(t->line);
+  btw_free(t->v), btw_free(t->nf), btw_free(t->line);
   memset(t, 0, sizeof *t);
 }
 
@@ -113,9 +113,9 @@ static int read_table(btw_ctx *ctx, const char *path, const char *what, table *t
     if (!numeric_first) continue;
     if (t->rows == rcap) {
       rcap = rcap ? 2 * rcap : 256;
-      double *v = realloc(t->v, rcap * 8 * sizeof *v);
-      int *nf = realloc(t->nf, rcap * sizeof *nf);
-      long *li = realloc(t->line, rcap * sizeof *li);
+      double *v = btw_realloc(ctx, t->v, rcap * 8 * sizeof *v);
+      int *nf = btw_realloc(ctx, t->nf, rcap * sizeof *nf);
+      long *li = btw_realloc(ctx, t->line, rcap * sizeof *li);
       if (v) t->v = v;
       if (nf) t->nf = nf;
       if (li) t->line = li;
@@ -245,7 +245,7 @@ int btw_modal_import(btw_ctx *ctx, const btw_import_opts *o, btw_modal **out) {
     }
   }
   /* id -> row of the node table */
-  slot = malloc((tn.rows ? tn.rows : 1) * sizeof *slot);
+  slot = btw_malloc(ctx, (tn.rows ? tn.rows : 1) * sizeof *slot);
   if (!slot) {
     rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
     goto done;
@@ -259,7 +259,7 @@ int btw_modal_import(btw_ctx *ctx, const btw_import_opts *o, btw_modal **out) {
       goto done;
     }
   /* the deck line: rows of (x, node id), by x */
-  deck = malloc((tn.rows ? tn.rows : 1) * 2 * sizeof *deck);
+  deck = btw_malloc(ctx, (tn.rows ? tn.rows : 1) * 2 * sizeof *deck);
   if (!deck) {
     rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
     goto done;
@@ -323,8 +323,8 @@ int btw_modal_import(btw_ctx *ctx, const btw_import_opts *o, btw_modal **out) {
                   o->freqs_file);
     goto done;
   }
-  freq = malloc(nm * sizeof *freq), zeta = malloc(nm * sizeof *zeta);
-  scale = malloc(nm * sizeof *scale);
+  freq = btw_malloc(ctx, nm * sizeof *freq), zeta = btw_malloc(ctx, nm * sizeof *zeta);
+  scale = btw_malloc(ctx, nm * sizeof *scale);
   if (!freq || !zeta || !scale) {
     rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
     goto done;
@@ -384,12 +384,12 @@ int btw_modal_import(btw_ctx *ctx, const btw_import_opts *o, btw_modal **out) {
   if ((rc = read_table(ctx, o->modes_file, "mode", &tm))) goto done;
   int slopes = o->rotations_are_slopes != 0;
   size_t nc = slopes ? (two ? 4 : 5) : 3;
-  tab = calloc(nd * nc * nm, sizeof *tab);
-  x = malloc(nd * sizeof *x);
-  seen = calloc(nd * nm, 1);
-  deck_pos = malloc(nd * sizeof *deck_pos);
-  energy = calloc(6 * nm, sizeof *energy); /* Σw², Σv², Σ(rθ)², Σu², deck max, all max */
-  type = malloc(nm * sizeof *type);
+  tab = btw_calloc(ctx, nd * nc * nm, sizeof *tab);
+  x = btw_malloc(ctx, nd * sizeof *x);
+  seen = btw_calloc(ctx, nd * nm, 1);
+  deck_pos = btw_malloc(ctx, nd * sizeof *deck_pos);
+  energy = btw_calloc(ctx, 6 * nm, sizeof *energy); /* Σw², Σv², Σ(rθ)², Σu², deck max, all max */
+  type = btw_malloc(ctx, nm * sizeof *type);
   if (!tab || !x || !seen || !deck_pos || !energy || !type) {
     rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
     goto done;
@@ -515,7 +515,7 @@ int btw_modal_import(btw_ctx *ctx, const btw_import_opts *o, btw_modal **out) {
   }
 done:
   table_free(&tn), table_free(&tm), table_free(&tf);
-  free(deck), free(tab), free(freq), free(zeta), free(x), free(scale), free(slot), free(seen);
-  free(deck_pos), free(energy), free(type);
+  btw_free(deck), btw_free(tab), btw_free(freq), btw_free(zeta), btw_free(x), btw_free(scale), btw_free(slot), btw_free(seen);
+  btw_free(deck_pos), btw_free(energy), btw_free(type);
   return rc;
 }

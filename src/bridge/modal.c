@@ -36,17 +36,17 @@ int btw_comp_index_(unsigned flag) {
 
 void btw_modal_destroy(btw_modal *m) {
   if (!m) return;
-  free(m->x);
-  free(m->table);
-  free(m->freq_hz);
-  free(m->omega);
-  free(m->zeta);
-  free(m->type);
-  free(m->st);
-  free(m->sw);
-  free(m->gi);
-  free(m->slopes);
-  free(m);
+  btw_free(m->x);
+  btw_free(m->table);
+  btw_free(m->freq_hz);
+  btw_free(m->omega);
+  btw_free(m->zeta);
+  btw_free(m->type);
+  btw_free(m->st);
+  btw_free(m->sw);
+  btw_free(m->gi);
+  btw_free(m->slopes);
+  btw_free(m);
 }
 
 /* Slope weights at node j from the cubic (or lower, for n < 4) through
@@ -95,9 +95,9 @@ static void fill_slopes(btw_modal *m) {
 
 static int build_index(btw_ctx *ctx, btw_modal *m) {
   size_t n = m->n;
-  m->st = calloc(n, sizeof *m->st);
-  m->sw = calloc(4 * n, sizeof *m->sw);
-  m->slopes = calloc(3 * n * m->m, sizeof *m->slopes);
+  m->st = btw_calloc(ctx, n, sizeof *m->st);
+  m->sw = btw_calloc(ctx, 4 * n, sizeof *m->sw);
+  m->slopes = btw_calloc(ctx, 3 * n * m->m, sizeof *m->slopes);
   /* Cells no wider than the mean spacing, so a cell holds few nodes; at most
    * 4n cells so the index stays small next to the shape table. */
   double span = m->x[n - 1] - m->x[0];
@@ -110,7 +110,7 @@ static int build_index(btw_ctx *ctx, btw_modal *m) {
   m->ncell = nc;
   m->cell = span / (double)nc;
   m->inv_cell = 1.0 / m->cell;
-  m->gi = calloc(nc + 1, sizeof *m->gi);
+  m->gi = btw_calloc(ctx, nc + 1, sizeof *m->gi);
   if (!m->st || !m->sw || !m->gi || !m->slopes) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   for (size_t j = 0; j < n; j++) stencil(m, j);
   fill_slopes(m);
@@ -184,18 +184,18 @@ int btw_modal_create(btw_ctx *ctx, const btw_modal_spec *s, const char *what, bt
     if (what) btw_fail_prefix(ctx, "%s: ", what);
     return rc;
   }
-  btw_modal *m = calloc(1, sizeof *m);
+  btw_modal *m = btw_calloc(ctx, 1, sizeof *m);
   if (!m) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   m->n = s->n_nodes;
   m->m = s->n_modes;
   m->comps = s->comps;
   for (int c = 0; c < 6; c++) m->col[c] = (s->comps >> c) & 1u ? (int)m->nc++ : -1;
-  m->x = malloc(m->n * sizeof *m->x);
-  m->table = malloc(m->n * m->nc * m->m * sizeof *m->table);
-  m->freq_hz = malloc(m->m * sizeof(double));
-  m->omega = malloc(m->m * sizeof(double));
-  m->zeta = calloc(m->m, sizeof(double));
-  m->type = malloc(m->m * sizeof(int));
+  m->x = btw_malloc(ctx, m->n * sizeof *m->x);
+  m->table = btw_malloc(ctx, m->n * m->nc * m->m * sizeof *m->table);
+  m->freq_hz = btw_malloc(ctx, m->m * sizeof(double));
+  m->omega = btw_malloc(ctx, m->m * sizeof(double));
+  m->zeta = btw_calloc(ctx, m->m, sizeof(double));
+  m->type = btw_malloc(ctx, m->m * sizeof(int));
   if (!m->x || !m->table || !m->freq_hz || !m->omega || !m->zeta || !m->type) {
     btw_modal_destroy(m);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
@@ -252,14 +252,14 @@ size_t btw_modal_bytes(const btw_modal *m) {
 
 /* ---- selection and damping ------------------------------------------------ */
 int btw_modal_select(btw_ctx *ctx, btw_modal *m, const btw_mode_selection *sel) {
-  char *keep = calloc(m->m, 1);
+  char *keep = btw_calloc(ctx, m->m, 1);
   if (!keep) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   for (size_t k = 0; k < m->m; k++) keep[k] = 1;
   if (sel->list && sel->n_list) {
     memset(keep, 0, m->m);
     for (size_t i = 0; i < sel->n_list; i++) {
       if (sel->list[i] < 1 || sel->list[i] > m->m) {
-        free(keep);
+        btw_free(keep);
         return btw_fail(ctx, BTW_EINVAL, "mode list: mode %zu does not exist (there are %zu modes)",
                         sel->list[i], m->m);
       }
@@ -275,7 +275,7 @@ int btw_modal_select(btw_ctx *ctx, btw_modal *m, const btw_mode_selection *sel) 
     n_keep += keep[k];
   }
   if (n_keep == 0) {
-    free(keep);
+    btw_free(keep);
     return btw_fail(ctx, BTW_EINVAL, "mode selection keeps no mode (of %zu, lowest %g Hz)", m->m,
                     m->freq_hz[0]);
   }
@@ -305,7 +305,7 @@ int btw_modal_select(btw_ctx *ctx, btw_modal *m, const btw_mode_selection *sel) 
       q++;
     }
   m->m = n_keep;
-  free(keep);
+  btw_free(keep);
   return 0;
 }
 

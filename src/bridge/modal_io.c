@@ -113,7 +113,7 @@ static int grow(btw_ctx *ctx, void **a, size_t *cap, size_t need, size_t most, s
   size_t nc = *cap ? *cap : 16;
   while (nc < need) nc = nc > most / 2 ? most : 2 * nc;
   if (nc < need) nc = need;
-  void *b = realloc(*a, nc * size);
+  void *b = btw_realloc(ctx, *a, nc * size);
   if (!b) return btw_fail(ctx, BTW_ENOMEM, "%s: out of memory", path);
   *a = b;
   *cap = nc;
@@ -325,10 +325,10 @@ int btw_modal_read(btw_ctx *ctx, const char *path, btw_modal **out) {
   }
 done:
   btw_lines_close(&r);
-  free(x);
-  free(table);
-  free(freq);
-  free(zeta);
-  free(type);
+  btw_free(x);
+  btw_free(table);
+  btw_free(freq);
+  btw_free(zeta);
+  btw_free(type);
   return rc;
 }

@@ -95,7 +95,7 @@ int btw_comfort_create(btw_ctx *ctx, const btw_comfort_params *p, btw_comfort **
   for (int i = 0; i < 3; i++) {
     int rc = btw_wfilter_design(ctx, p->weighting[i], p->fs_hz, &c->f[i]);
     if (rc) {
-      free(c);
+      btw_free(c);
       return rc;
     }
   }
@@ -120,7 +120,7 @@ int btw_comfort_clone(btw_ctx *ctx, const btw_comfort *proto, btw_comfort **out)
   return 0;
 }
 
-void btw_comfort_destroy(btw_comfort *c) { free(c); }
+void btw_comfort_destroy(btw_comfort *c) { btw_free(c); }
 
 void btw_comfort_reset(btw_comfort *c) {
   for (int i = 0; i < 3; i++) {

@@ -160,11 +160,11 @@ static inline int number(char *s, char *e, int ld, double *out) {
 int btw_comfort_parse_number(const char *s, const char *end, double *out) {
   if (fast_number(s, end, long_path_works(), out)) return 0;
   size_t n = (size_t)(end - s);
-  char *tmp = malloc(n + 1);
+  char *tmp = btw_malloc(NULL, n + 1); /* a test hook, without a context */
   if (!tmp) return -1;
   memcpy(tmp, s, n);
   int rc = slow_number(tmp, tmp + n, out);
-  free(tmp);
+  btw_free(tmp);
   return rc;
 }
 
@@ -256,9 +256,9 @@ int btw_comfort_reader_open(btw_ctx *ctx, const char *path, const char *const na
 void btw_comfort_reader_close(btw_comfort_reader *r) {
   if (!r) return;
   if (r->fd >= 0) close(r->fd);
-  free(r->buf);
-  free(r->path);
-  free(r);
+  btw_free(r->buf);
+  btw_free(r->path);
+  btw_free(r);
 }
 
 void btw_comfort_reader_info(const btw_comfort_reader *r, btw_comfort_record_info *info) {

@@ -382,14 +382,14 @@ int btw_wfilter_create(btw_ctx *ctx, int w, double fs_hz, btw_wfilter **out) {
   if (!f) return BTW_ENOMEM;
   int rc = btw_wfilter_design(ctx, w, fs_hz, f);
   if (rc) {
-    free(f);
+    btw_free(f);
     return rc;
   }
   *out = f;
   return 0;
 }
 
-void btw_wfilter_destroy(btw_wfilter *f) { free(f); }
+void btw_wfilter_destroy(btw_wfilter *f) { btw_free(f); }
 
 void btw_wfilter_reset(btw_wfilter *f) {
   memset(f->s, 0, sizeof f->s);

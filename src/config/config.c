@@ -144,8 +144,8 @@ int btw_config_read_plain(btw_ctx *ctx, const char *path, const char *what, btw_
   xmlDocPtr doc = parse_file(ctx, path, what ? what : "XML file");
   if (!doc) return ctx->status;
   btw_config *cfg = btw_calloc(ctx, 1, sizeof *cfg);
-  if (!cfg || !(cfg->path = strdup(path))) {
-    free(cfg);
+  if (!cfg || !(cfg->path = btw_strdup(ctx, path))) {
+    btw_free(cfg);
     xmlFreeDoc(doc);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   }
@@ -191,10 +191,10 @@ static int apply_override(btw_ctx *ctx, btw_config *cfg, const char *spec) {
     return btw_fail(ctx, BTW_EINVAL, "--set '%s': expected element.attribute=value", QL(q, spec));
   override_mark *mk = &cfg->marks[cfg->n_marks];
   memset(mk, 0, sizeof *mk);
-  char *path = strndup(spec, (size_t)(eq - spec));
-  mk->spec = strdup(spec);
+  char *path = btw_strndup(ctx, spec, (size_t)(eq - spec));
+  mk->spec = btw_strdup(ctx, spec);
   if (!path || !mk->spec) {
-    free(path), free(mk->spec);
+    btw_free(path), btw_free(mk->spec);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   }
   cfg->n_marks++; /* owns spec from here on */
@@ -262,7 +262,7 @@ static int apply_override(btw_ctx *ctx, btw_config *cfg, const char *spec) {
     node = c;
   }
   mk->elem = node;
-  mk->attr = strdup(attr);
+  mk->attr = btw_strdup(ctx, attr);
   mk->removed = removing;
   if (!mk->attr) {
     rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
@@ -278,7 +278,7 @@ static int apply_override(btw_ctx *ctx, btw_config *cfg, const char *spec) {
     rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
   }
 done:
-  free(path);
+  btw_free(path);
   return rc;
 }
 
@@ -314,7 +314,7 @@ static int validate(btw_ctx *ctx, const btw_config *cfg, const char *schema) {
     xmlSchemaFree(s);
   }
   if (spc) xmlSchemaFreeParserCtxt(spc);
-  free(default_schema);
+  btw_free(default_schema);
   return rc;
 }
 
@@ -324,7 +324,7 @@ int btw_config_load(btw_ctx *ctx, const char *path, const char *const *overrides
   btw_config *cfg = NULL;
   int rc = btw_config_read_plain(ctx, path, "study file", &cfg);
   if (rc) return rc;
-  if (n_overrides && !(cfg->marks = calloc(n_overrides, sizeof *cfg->marks))) {
+  if (n_overrides && !(cfg->marks = btw_calloc(ctx, n_overrides, sizeof *cfg->marks))) {
     btw_config_destroy(cfg);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   }
@@ -340,11 +340,11 @@ int btw_config_load(btw_ctx *ctx, const char *path, const char *const *overrides
 
 void btw_config_destroy(btw_config *cfg) {
   if (!cfg) return;
-  for (size_t i = 0; i < cfg->n_marks; i++) free(cfg->marks[i].spec), free(cfg->marks[i].attr);
-  free(cfg->marks);
+  for (size_t i = 0; i < cfg->n_marks; i++) btw_free(cfg->marks[i].spec), btw_free(cfg->marks[i].attr);
+  btw_free(cfg->marks);
   xmlFreeDoc(cfg->doc);
-  free(cfg->path);
-  free(cfg);
+  btw_free(cfg->path);
+  btw_free(cfg);
 }
 
 const char *btw_config_file(const btw_config *cfg) { return cfg->path; }
@@ -352,11 +352,15 @@ const btw_cfg_node *btw_config_root(const btw_config *cfg) {
   return N(xmlDocGetRootElement(cfg->doc));
 }
 
-char *btw_config_dump(const btw_config *cfg) {
+char *btw_config_dump(btw_ctx *ctx, const btw_config *cfg) {
   xmlChar *mem = NULL;
   int size = 0;
   xmlDocDumpFormatMemory(cfg->doc, &mem, &size, 1);
-  char *s = mem ? strdup((const char *)mem) : NULL;
+  if (!mem) {
+    btw_fail(ctx, BTW_ENOMEM, "%s: out of memory writing out the effective configuration", cfg->path);
+    return NULL;
+  }
+  char *s = btw_strdup(ctx, (const char *)mem);
   xmlFree(mem);
   return s;
 }
@@ -506,13 +510,13 @@ int btw_cfg_enum(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_node *node, 
 
 char *btw_path_relative_to(btw_ctx *ctx, const char *base_file, const char *path) {
   if (path[0] == '/') return btw_strdup_printf(ctx, "%s", path);
-  char *copy = strdup(base_file);
+  char *copy = btw_strdup(ctx, base_file);
   if (!copy) {
     btw_fail(ctx, BTW_ENOMEM, "out of memory");
     return NULL;
   }
   char *res = btw_strdup_printf(ctx, "%s/%s", dirname(copy), path);
-  free(copy);
+  btw_free(copy);
   return res;
 }
 
@@ -528,7 +532,7 @@ int btw_cfg_file(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_node *node, 
     char q[64], qp[256];
     int rc = attr_fail(ctx, cfg, node, attr, "attribute '%s' = '%s': cannot open %s: %s", attr,
                        Q(q, s), QL(qp, p), strerror(errno));
-    free(p);
+    btw_free(p);
     return rc;
   }
   *out = p;
@@ -536,9 +540,9 @@ int btw_cfg_file(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_node *node, 
 }
 
 /* ---- SUMO vTypes ------------------------------------------------------- */
-static char *prop_dup(xmlNode *n, const char *name, const char *def) {
+static char *prop_dup(btw_ctx *ctx, xmlNode *n, const char *name, const char *def) {
   xmlChar *v = xmlGetProp(n, BAD_CAST name);
-  char *s = strdup(v ? (const char *)v : def);
+  char *s = btw_strdup(ctx, v ? (const char *)v : def);
   xmlFree(v);
   return s;
 }
@@ -561,15 +565,15 @@ static int prop_double(btw_ctx *ctx, const char *path, xmlNode *n, const char *i
 }
 
 static void vtype_free(btw_vtype *vt) {
-  free(vt->id);
-  free(vt->file);
-  free(vt->vclass);
-  free(vt->car_follow);
+  btw_free(vt->id);
+  btw_free(vt->file);
+  btw_free(vt->vclass);
+  btw_free(vt->car_follow);
   for (size_t i = 0; i < vt->n_params; i++) {
-    free(vt->params[i].key);
-    free(vt->params[i].value);
+    btw_free(vt->params[i].key);
+    btw_free(vt->params[i].value);
   }
-  free(vt->params);
+  btw_free(vt->params);
   memset(vt, 0, sizeof *vt);
 }
 
@@ -580,12 +584,12 @@ static int read_vtype(btw_ctx *ctx, const char *path, xmlNode *n, btw_vtype *vt)
     xmlFree(id);
     return btw_fail(ctx, BTW_EINVAL, "%s:%d: <vType> without an 'id' attribute", path, (int)n->line);
   }
-  vt->id = strdup((const char *)id);
+  vt->id = btw_strdup(ctx, (const char *)id);
   xmlFree(id);
-  vt->file = strdup(path);
+  vt->file = btw_strdup(ctx, path);
   vt->line = (int)n->line;
-  vt->vclass = prop_dup(n, "vClass", "");
-  vt->car_follow = prop_dup(n, "carFollowModel", "");
+  vt->vclass = prop_dup(ctx, n, "vClass", "");
+  vt->car_follow = prop_dup(ctx, n, "carFollowModel", "");
   int rc = prop_double(ctx, path, n, vt->id, "length", 5.0, &vt->length_m);
   if (!rc) rc = prop_double(ctx, path, n, vt->id, "maxSpeed", 55.55, &vt->max_speed);
   if (!rc) rc = prop_double(ctx, path, n, vt->id, "minGap", 2.5, &vt->min_gap_m);
@@ -595,7 +599,7 @@ static int read_vtype(btw_ctx *ctx, const char *path, xmlNode *n, btw_vtype *vt)
     if (c->type != XML_ELEMENT_NODE || strcmp((const char *)c->name, "param")) continue;
     if (vt->n_params == cap) {
       cap = cap ? 2 * cap : 16;
-      btw_vtype_kv *p = realloc(vt->params, cap * sizeof *p);
+      btw_vtype_kv *p = btw_realloc(ctx, vt->params, cap * sizeof *p);
       if (!p) return btw_fail(ctx, BTW_ENOMEM, "out of memory reading %s", path);
       vt->params = p;
     }
@@ -617,8 +621,8 @@ static int read_vtype(btw_ctx *ctx, const char *path, xmlNode *n, btw_vtype *vt)
         return r;
       }
     btw_vtype_kv *p = &vt->params[vt->n_params++];
-    p->key = strdup((const char *)k);
-    p->value = strdup((const char *)v);
+    p->key = btw_strdup(ctx, (const char *)k);
+    p->value = btw_strdup(ctx, (const char *)v);
     p->line = (int)c->line;
     xmlFree(k);
     xmlFree(v);
@@ -643,7 +647,7 @@ int btw_vtypes_load(btw_ctx *ctx, const char *path, btw_vtype_set *set) {
       vtype_free(&vt);
       break;
     }
-    btw_vtype *grown = realloc(set->types, (set->n + 1) * sizeof *grown);
+    btw_vtype *grown = btw_realloc(ctx, set->types, (set->n + 1) * sizeof *grown);
     if (!grown) {
       vtype_free(&vt);
       rc = btw_fail(ctx, BTW_ENOMEM, "out of memory reading %s", path);
@@ -658,7 +662,7 @@ int btw_vtypes_load(btw_ctx *ctx, const char *path, btw_vtype_set *set) {
 
 void btw_vtypes_clear(btw_vtype_set *set) {
   for (size_t i = 0; i < set->n; i++) vtype_free(&set->types[i]);
-  free(set->types);
+  btw_free(set->types);
   set->types = NULL;
   set->n = 0;
 }

@@ -42,8 +42,9 @@ void btw_config_destroy(btw_config *cfg);
 
 const char *btw_config_file(const btw_config *cfg);
 const btw_cfg_node *btw_config_root(const btw_config *cfg);
-/* The effective configuration (after overrides) as XML text; free() it. */
-char *btw_config_dump(const btw_config *cfg);
+/* The effective configuration (after overrides) as XML text; btw_free() it.
+ * NULL with BTW_ENOMEM recorded when out of memory. */
+char *btw_config_dump(btw_ctx *ctx, const btw_config *cfg);
 
 /* Navigation: first child element called `name` (NULL: any element), the
  * next sibling element with the same rule, the element's name and line. */

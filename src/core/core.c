@@ -4,6 +4,7 @@
 #include "core.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -321,12 +322,112 @@ void btw_rng_destroy(gsl_rng *rng) {
   if (rng) gsl_rng_free(rng);
 }
 
-/* ---- helpers ----------------------------------------------------------- */
-void *btw_calloc(btw_ctx *ctx, size_t count, size_t size) {
-  void *p = calloc(count ? count : 1, size ? size : 1);
-  if (!p) btw_fail(ctx, BTW_ENOMEM, "out of memory (%zu x %zu bytes)", count, size);
-  return p;
+/* ---- the allocator ----------------------------------------------------- */
+void *btw_alloc_default(void *ud, void *ptr, size_t old_size, size_t new_size) {
+  (void)ud, (void)old_size;
+  if (new_size == 0) {
+    free(ptr);
+    return NULL;
+  }
+  return realloc(ptr, new_size);
 }
+
+/* In front of every block: who made it and its size (core.h).  The union
+ * keeps the block behind it aligned for any type. */
+typedef union block_head {
+  struct {
+    btw_alloc_fn fn;
+    void *ud;
+    size_t size;   /* the whole allocation, header included */
+    size_t offset; /* from the allocation's start to the header (aligned blocks) */
+  } h;
+  max_align_t align;
+} block_head;
+
+static void *block_alloc(btw_ctx *ctx, size_t size, int zero, const char *what, size_t count,
+                         size_t each) {
+  btw_alloc_fn fn = ctx && ctx->alloc ? ctx->alloc : btw_alloc_default;
+  void *ud = ctx && ctx->alloc ? ctx->alloc_ud : NULL;
+  if (size == 0) size = 1;
+  block_head *b = size <= SIZE_MAX - sizeof *b ? fn(ud, NULL, 0, size + sizeof *b) : NULL;
+  if (!b) {
+    if (what) btw_fail(ctx, BTW_ENOMEM, "out of memory (%zu x %zu bytes)", count, each);
+    else btw_fail(ctx, BTW_ENOMEM, "out of memory (%zu bytes)", size);
+    return NULL;
+  }
+  b->h.fn = fn, b->h.ud = ud, b->h.size = size + sizeof *b, b->h.offset = 0;
+  if (zero) memset(b + 1, 0, size);
+  return b + 1;
+}
+
+void *btw_malloc(btw_ctx *ctx, size_t size) { return block_alloc(ctx, size, 0, NULL, 0, 0); }
+
+void *btw_calloc(btw_ctx *ctx, size_t count, size_t size) {
+  size_t c = count ? count : 1, s = size ? size : 1;
+  if (c > SIZE_MAX / s) {
+    btw_fail(ctx, BTW_ENOMEM, "out of memory (%zu x %zu bytes)", count, size);
+    return NULL;
+  }
+  return block_alloc(ctx, c * s, 1, "", count, size);
+}
+
+void *btw_malloc_aligned(btw_ctx *ctx, size_t alignment, size_t size) {
+  btw_alloc_fn fn = ctx && ctx->alloc ? ctx->alloc : btw_alloc_default;
+  void *ud = ctx && ctx->alloc ? ctx->alloc_ud : NULL;
+  if (alignment < sizeof(block_head)) alignment = sizeof(block_head);
+  if (alignment & (alignment - 1)) {
+    btw_fail(ctx, BTW_EINTERNAL, "alignment %zu is not a power of two", alignment);
+    return NULL;
+  }
+  if (size == 0) size = 1;
+  size_t total = size + sizeof(block_head) + alignment;
+  char *raw = size < SIZE_MAX - sizeof(block_head) - alignment ? fn(ud, NULL, 0, total) : NULL;
+  if (!raw) {
+    btw_fail(ctx, BTW_ENOMEM, "out of memory (%zu bytes)", size);
+    return NULL;
+  }
+  uintptr_t at = ((uintptr_t)raw + sizeof(block_head) + alignment - 1) & ~(uintptr_t)(alignment - 1);
+  block_head *b = (block_head *)at - 1;
+  b->h.fn = fn, b->h.ud = ud, b->h.size = total, b->h.offset = (size_t)((char *)b - raw);
+  return (void *)at;
+}
+
+void *btw_realloc(btw_ctx *ctx, void *ptr, size_t size) {
+  if (!ptr) return btw_malloc(ctx, size);
+  block_head *b = (block_head *)ptr - 1;
+  if (b->h.offset) {
+    btw_fail(ctx, BTW_EINTERNAL, "btw_realloc of an aligned block");
+    return NULL;
+  }
+  if (size == 0) size = 1;
+  block_head *g = size <= SIZE_MAX - sizeof *b ? b->h.fn(b->h.ud, b, b->h.size, size + sizeof *b) : NULL;
+  if (!g) {
+    btw_fail(ctx, BTW_ENOMEM, "out of memory (%zu bytes)", size);
+    return NULL;
+  }
+  g->h.size = size + sizeof *g, g->h.offset = 0;
+  return g + 1;
+}
+
+void btw_free(void *ptr) {
+  if (!ptr) return;
+  block_head *b = (block_head *)ptr - 1;
+  b->h.fn(b->h.ud, (char *)b - b->h.offset, b->h.size, 0);
+}
+
+char *btw_strndup(btw_ctx *ctx, const char *s, size_t n) {
+  if (!s) return NULL;
+  size_t len = strnlen(s, n);
+  char *d = btw_malloc(ctx, len + 1);
+  if (!d) return NULL;
+  memcpy(d, s, len);
+  d[len] = '\0';
+  return d;
+}
+
+char *btw_strdup(btw_ctx *ctx, const char *s) { return btw_strndup(ctx, s, SIZE_MAX); }
+
+/* ---- helpers ----------------------------------------------------------- */
 
 char *btw_strdup_printf(btw_ctx *ctx, const char *fmt, ...) {
   va_list ap, ap2;
@@ -334,10 +435,10 @@ char *btw_strdup_printf(btw_ctx *ctx, const char *fmt, ...) {
   va_copy(ap2, ap);
   int n = vsnprintf(NULL, 0, fmt, ap);
   va_end(ap);
-  char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+  char *s = n >= 0 ? btw_malloc(ctx, (size_t)n + 1) : NULL;
   if (!s) {
     va_end(ap2);
-    btw_fail(ctx, BTW_ENOMEM, "out of memory formatting a string");
+    if (n < 0) btw_fail(ctx, BTW_ENOMEM, "out of memory formatting a string");
     return NULL;
   }
   vsnprintf(s, (size_t)n + 1, fmt, ap2);

@@ -42,6 +42,31 @@ enum btw_status {
 /* Static text of a status code. */
 const char *btw_status_text(int status);
 
+/* ---- the allocator ----------------------------------------------------- */
+/* Every allocation of the library goes through one function the context
+ * holds (Lua's lua_Alloc): realloc-style, it is called as
+ *   fn(ud, NULL, 0, n)      allocate n bytes (n > 0),
+ *   fn(ud, p, old, n)       resize the block p of `old` bytes to n > 0,
+ *   fn(ud, p, old, 0)       release p (and returns NULL),
+ * and returns NULL when it cannot allocate (then p is left as it was).
+ * btw_alloc_default() is realloc()/free().  A program sets ctx->alloc and
+ * ctx->alloc_ud before the first call that allocates, and never changes them
+ * while blocks are alive; tests make the N-th call fail through it.
+ *
+ * The library's destroy functions take no context (and an object may be
+ * freed after the call that made it has returned), so each block remembers
+ * the allocator and its size in a small header in front of it (32 bytes):
+ * btw_free() needs no context, btw_realloc() and btw_free() pass the true
+ * old size, and the allocator always gets its own blocks back.  Memory from
+ * btw_malloc/btw_calloc/btw_realloc/btw_strdup/btw_strndup/
+ * btw_strdup_printf is released with btw_free() only — free() on it is an
+ * invalid free, which glibc and AddressSanitizer stop at — and btw_free()
+ * takes nothing but such memory (and NULL).  Memory that third-party
+ * libraries allocate (libxml2, GSL, FFTW, LAPACK, libsumo) cannot be routed;
+ * their results are checked instead. */
+typedef void *(*btw_alloc_fn)(void *ud, void *ptr, size_t old_size, size_t new_size);
+void *btw_alloc_default(void *ud, void *ptr, size_t old_size, size_t new_size);
+
 /* ---- the context ------------------------------------------------------- */
 enum btw_verbosity { BTW_QUIET = 0, BTW_NORMAL = 1, BTW_VERBOSE = 2 };
 
@@ -54,10 +79,12 @@ typedef struct btw_ctx {
   uint64_t seed;             /* the run's master seed (streams derive)      */
   FILE *log;                 /* where logging goes; stderr when NULL        */
   volatile sig_atomic_t *stop;  /* set to the signal number by the program's handler; NULL: never */
+  btw_alloc_fn alloc;        /* the allocator; NULL: btw_alloc_default      */
+  void *alloc_ud;            /* its first argument                          */
 } btw_ctx;
 
 /* A context with no error, normal verbosity, seed 1, logging to stderr,
- * stop NULL. */
+ * stop NULL, the default allocator. */
 void btw_ctx_init(btw_ctx *ctx);
 
 /* ---- stopping on request ------------------------------------------------ */
@@ -207,10 +234,27 @@ const char *btw_quote(char *buf, size_t size, const char *text, size_t max);
 #define BTW_QUOTE_MAX 40 /* bytes of a value quoted in messages */
 
 /* ---- small helpers ----------------------------------------------------- */
-/* Allocation that records BTW_ENOMEM in the context on failure. */
+/* Allocation through ctx's allocator (the default one when ctx is NULL);
+ * each records BTW_ENOMEM "out of memory (...)" in the context and returns
+ * NULL on failure (also when a size overflows).  A size or count of 0
+ * counts as 1, so success never returns NULL.  btw_calloc zeroes the block.
+ * btw_realloc(ctx, p, n) is btw_malloc(ctx, n) when p is NULL, and on
+ * failure leaves p as it was.  Release every block with btw_free(). */
+void *btw_malloc(btw_ctx *ctx, size_t size);
 void *btw_calloc(btw_ctx *ctx, size_t count, size_t size);
+void *btw_realloc(btw_ctx *ctx, void *ptr, size_t size);
+/* A block whose address is a multiple of `alignment` (a power of two, e.g.
+ * a cache line); not for btw_realloc. */
+void *btw_malloc_aligned(btw_ctx *ctx, size_t alignment, size_t size);
+/* Copies of s (NULL when s is NULL, without a failure recorded); strndup
+ * copies at most n bytes. */
+char *btw_strdup(btw_ctx *ctx, const char *s);
+char *btw_strndup(btw_ctx *ctx, const char *s, size_t n);
 /* printf into a fresh heap string (NULL and BTW_ENOMEM on failure). */
 char *btw_strdup_printf(btw_ctx *ctx, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Release a block of the functions above through the allocator that made
+ * it; accepts NULL. */
+void btw_free(void *ptr);
 
 /* The directory holding the shipped data (configs/, vtypes/, sumo_scenarios/):
  * $BTW_DATA_DIR when set, else the source tree the program was built from. */

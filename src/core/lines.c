@@ -53,7 +53,7 @@ static int fill(btw_lines *l) {
     size_t limit = l->max_len + 2, nc = l->cap ? 2 * l->cap : BLOCK;
     if (nc > limit) nc = limit > l->cap ? limit : l->cap;
     if (nc > l->cap) {
-      char *b = realloc(l->buf, nc);
+      char *b = btw_realloc(l->ctx, l->buf, nc);
       if (!b) {
         l->status = btw_fail(l->ctx, BTW_ENOMEM,
                              "%s:%ld: out of memory reading a line longer than %zu bytes", l->path,
@@ -126,7 +126,7 @@ int btw_lines_fail(btw_lines *l, const char *fmt, ...) {
 void btw_lines_close(btw_lines *l) {
   if (!l) return;
   if (l->f) fclose(l->f);
-  free(l->buf);
+  btw_free(l->buf);
   l->f = NULL;
   l->buf = NULL;
   l->cap = l->len = l->pos = 0;

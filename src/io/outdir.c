@@ -92,7 +92,7 @@ static int protected_folder(const char *path) {
   const char *home = getenv("HOME");
   char *rhome = home && *home ? realpath(home, NULL) : NULL;
   if (!prot && rhome) prot = !strcmp(rhome, real);
-  free(real);
+  free(real); /* realpath's, from malloc */
   free(cwd);
   free(rhome);
   return prot;
@@ -105,20 +105,20 @@ typedef struct listing {
 } listing;
 
 static void listing_free(listing *l) {
-  for (size_t i = 0; i < l->n; i++) free(l->names[i]);
-  free(l->names);
+  for (size_t i = 0; i < l->n; i++) btw_free(l->names[i]);
+  btw_free(l->names);
   memset(l, 0, sizeof *l);
 }
 
-static int listing_add(listing *l, const char *name, size_t len) {
+static int listing_add(btw_ctx *ctx, listing *l, const char *name, size_t len) {
   if (l->n == l->cap) {
     size_t cap = l->cap ? 2 * l->cap : 16;
-    char **p = realloc(l->names, cap * sizeof *p);
+    char **p = btw_realloc(ctx, l->names, cap * sizeof *p);
     if (!p) return -1;
     l->names = p;
     l->cap = cap;
   }
-  char *s = malloc(len + 1);
+  char *s = btw_malloc(ctx, len + 1);
   if (!s) return -1;
   memcpy(s, name, len);
   s[len] = '\0';
@@ -135,11 +135,11 @@ static int listing_has(const listing *l, const char *name) {
 /* Read DIR/MANIFEST into `l`.  0 when it is btwsim's (signature, plain names
  * only); 1 when it is missing or not btwsim's; 2 when a running btwsim holds
  * its lock (it is writing there); -1 out of memory. */
-static int read_manifest(const char *dir, listing *l) {
-  char *path = btw_strdup_printf(NULL, "%s/" MANIFEST_NAME, dir);
+static int read_manifest(btw_ctx *ctx, const char *dir, listing *l) {
+  char *path = btw_strdup_printf(ctx, "%s/" MANIFEST_NAME, dir);
   if (!path) return -1;
   int fd = open(path, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-  free(path);
+  btw_free(path);
   if (fd < 0) return 1;
   if (flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
     close(fd);
@@ -152,7 +152,7 @@ static int read_manifest(const char *dir, listing *l) {
   ssize_t len = 0;
   int rc = 1;
   if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > CAP) goto out;
-  if (!(buf = malloc(CAP + 1))) {
+  if (!(buf = btw_malloc(ctx, CAP + 1))) {
     rc = -1;
     goto out;
   }
@@ -170,7 +170,7 @@ static int read_manifest(const char *dir, listing *l) {
     if (!nl) goto out; /* every entry ends its line: a cut last line is not ours */
     *nl = '\0';
     if (!plain_name(s) || !strcmp(s, MANIFEST_NAME)) goto out;
-    if (!listing_has(l, s) && listing_add(l, s, (size_t)(nl - s))) {
+    if (!listing_has(l, s) && listing_add(ctx, l, s, (size_t)(nl - s))) {
       rc = -1;
       goto out;
     }
@@ -179,7 +179,7 @@ static int read_manifest(const char *dir, listing *l) {
   rc = 0;
 out:
   if (rc) listing_free(l);
-  free(buf);
+  btw_free(buf);
   close(fd);
   return rc;
 }
@@ -208,7 +208,7 @@ static int remove_btwsim_folder(btw_ctx *ctx, const char *dir, const char *role,
                     "%s '%s' is the current folder, a folder above it, '/' or the home folder: "
                     "btwsim never replaces it (name a new folder with -o)", role, dir);
   listing l = {0};
-  int m = read_manifest(dir, &l);
+  int m = read_manifest(ctx, dir, &l);
   if (m < 0) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   if (m == 2)
     return btw_fail(ctx, status, "%s '%s' is being written by another btwsim run: nothing was "
@@ -229,7 +229,7 @@ static int remove_btwsim_folder(btw_ctx *ctx, const char *dir, const char *role,
       break;
     }
     int regular = lstat(p, &st) == 0 && S_ISREG(st.st_mode);
-    free(p);
+    btw_free(p);
     if (!listing_has(&l, n) || !regular)
       rc = btw_fail(ctx, status,
                     "%s '%s' holds '%s', which btwsim did not write there: nothing was deleted; "
@@ -244,7 +244,7 @@ static int remove_btwsim_folder(btw_ctx *ctx, const char *dir, const char *role,
     }
     if (unlink(p) != 0 && errno != ENOENT)
       rc = btw_fail(ctx, BTW_EIO, "cannot remove '%s': %s", p, strerror(errno));
-    free(p);
+    btw_free(p);
   }
   if (!rc && !dry_run && rmdir(dir) != 0)
     rc = btw_fail(ctx, BTW_EIO, "cannot remove %s '%s': %s", role, dir, strerror(errno));
@@ -253,17 +253,17 @@ static int remove_btwsim_folder(btw_ctx *ctx, const char *dir, const char *role,
 }
 
 /* ---- the folder being written -------------------------------------------- */
-static char *dup_or_null(const char *s) { return s ? strdup(s) : NULL; }
+static char *dup_or_null(btw_ctx *ctx, const char *s) { return s ? btw_strdup(ctx, s) : NULL; }
 
 static void free_od(btw_outdir *od) {
   if (od->manifest) fclose(od->manifest);
   if (od->failed_fd >= 0) close(od->failed_fd);
-  free(od->final_path);
-  free(od->partial_path);
-  free(od->config_copy);
-  free(od->study_copy);
-  free(od->command_copy);
-  free(od);
+  btw_free(od->final_path);
+  btw_free(od->partial_path);
+  btw_free(od->config_copy);
+  btw_free(od->study_copy);
+  btw_free(od->command_copy);
+  btw_free(od);
 }
 
 /* Remember the first failed write (of `name`, with `err`, 0 when unknown). */
@@ -305,7 +305,7 @@ static int check_name(btw_ctx *ctx, const char *path) {
     return btw_fail(ctx, BTW_EINVAL,
                     "output folder '%s': name a new folder (btwsim never writes over the current "
                     "folder, a folder above it or '/')", path);
-  char *parent = strdup(path);
+  char *parent = btw_strdup(ctx, path);
   if (!parent) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   char *slash = strrchr(parent, '/');
   int rc = 0;
@@ -319,7 +319,7 @@ static int check_name(btw_ctx *ctx, const char *path) {
     else if (!S_ISDIR(st.st_mode))
       rc = btw_fail(ctx, BTW_EINVAL, "output folder '%s': '%s' is not a folder", path, parent);
   }
-  free(parent);
+  btw_free(parent);
   return rc;
 }
 
@@ -357,8 +357,8 @@ static int start_folder(btw_ctx *ctx, btw_outdir *od) {
     unlink(mpath);
     rmdir(od->partial_path);
   }
-  free(mpath);
-  free(fpath);
+  btw_free(mpath);
+  btw_free(fpath);
   return rc;
 }
 
@@ -369,15 +369,17 @@ int btw_outdir_open(btw_ctx *ctx, const char *final_path, const btw_provenance *
   btw_outdir *od = btw_calloc(ctx, 1, sizeof *od);
   if (!od) return ctx->status;
   od->failed_fd = -1;
-  od->final_path = strdup(final_path);
+  od->final_path = btw_strdup(ctx, final_path);
   if (od->final_path) strip_slashes(od->final_path);
   od->partial_path = od->final_path ? btw_strdup_printf(ctx, "%s.partial", od->final_path) : NULL;
-  od->config_copy = dup_or_null(prov->config_text);
-  od->study_copy = dup_or_null(prov->study_file);
-  od->command_copy = dup_or_null(prov->command);
+  od->config_copy = dup_or_null(ctx, prov->config_text);
+  od->study_copy = dup_or_null(ctx, prov->study_file);
+  od->command_copy = dup_or_null(ctx, prov->command);
   od->prov = (btw_provenance){od->command_copy, od->study_copy, od->config_copy, prov->seed};
   int rc = 0;
-  if (!od->final_path || !od->partial_path) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
+  if (!od->final_path || !od->partial_path || (prov->config_text && !od->config_copy) ||
+      (prov->study_file && !od->study_copy) || (prov->command && !od->command_copy))
+    rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
   if (!rc) rc = check_name(ctx, od->final_path);
   /* an existing DIR is checked now (bad input, before any work) and replaced
    * at commit; an existing DIR.partial only if it is btwsim's */
@@ -420,14 +422,14 @@ static FILE *open_file(btw_ctx *ctx, btw_outdir *od, const char *name, int heade
   char *path = btw_outdir_path_of(ctx, od, name);
   if (!path) return NULL;
   FILE *f = fopen(path, "w");
-  char *copy = f ? strdup(name) : NULL;
+  char *copy = f ? btw_strdup(ctx, name) : NULL;
   if (!f || !copy) {
     btw_fail(ctx, BTW_EIO, "cannot write '%s': %s", path, strerror(errno));
     if (f) fclose(f);
-    free(path);
+    btw_free(path);
     return NULL;
   }
-  free(path);
+  btw_free(path);
   if (header) btw_provenance_write(f, &od->prov);
   od->files[od->n_files] = f;
   od->names[od->n_files] = copy;
@@ -460,7 +462,7 @@ static void close_all(btw_outdir *od) {
       err = errno;
     }
     if (bad) note_failure(od, od->names[i], err);
-    free(od->names[i]);
+    btw_free(od->names[i]);
   }
   od->n_files = 0;
 }
@@ -470,7 +472,7 @@ static void mark_failed(btw_outdir *od, const char *reason) {
   if (od->failed_fd < 0) { /* removed by a commit that failed after it (listed already) */
     char *path = btw_strdup_printf(NULL, "%s/" FAILED_NAME, od->partial_path);
     od->failed_fd = path ? open(path, O_WRONLY | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666) : -1;
-    free(path);
+    btw_free(path);
     if (od->failed_fd < 0) return;
   }
   char text[BTW_MSG_MAX + 2];
@@ -499,7 +501,7 @@ int btw_outdir_commit(btw_ctx *ctx, btw_outdir *od) {
     if (!fpath) rc = BTW_ENOMEM;
     else if (unlink(fpath) != 0)
       rc = btw_fail(ctx, BTW_EIO, "cannot remove '%s': %s", fpath, strerror(errno));
-    free(fpath);
+    btw_free(fpath);
   }
   if (!rc && rename(od->partial_path, od->final_path) != 0)
     rc = btw_fail(ctx, BTW_EIO, "cannot move '%s' to '%s': %s", od->partial_path, od->final_path,

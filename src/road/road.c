@@ -282,8 +282,8 @@ int btw_road_create(btw_ctx *ctx, const btw_road_params *p, btw_road **out) {
   long n = road->n, kmax = (n + 1) / 2 - 1;
 
   fftw_complex *spec = fftw_alloc_complex((size_t)(n / 2 + 1));
-  double *amp = malloc(sizeof(double) * (size_t)(kmax + 2));
-  double *theta = malloc(sizeof(double) * (size_t)(kmax + 2));
+  double *amp = btw_malloc(ctx, sizeof(double) * (size_t)(kmax + 2));
+  double *theta = btw_malloc(ctx, sizeof(double) * (size_t)(kmax + 2));
   fftw_plan plan = NULL;
   rc = (!spec || !amp || !theta) ? btw_fail(ctx, BTW_ENOMEM, "road: out of memory") : 0;
   for (int i = 0; !rc && i < p->n_lanes; i++)
@@ -301,8 +301,8 @@ int btw_road_create(btw_ctx *ctx, const btw_road_params *p, btw_road **out) {
   for (int i = 0; !rc && i < p->n_lanes; i++) rc = generate_lane(ctx, road, i, spec, amp, theta, plan);
   if (plan) fftw_destroy_plan(plan);
   fftw_free(spec);
-  free(amp);
-  free(theta);
+  btw_free(amp);
+  btw_free(theta);
   if (rc) {
     btw_road_destroy(road);
     return rc;
@@ -316,7 +316,7 @@ void btw_road_destroy(btw_road *road) {
   if (!road) return;
   for (int i = 0; i < BTW_ROAD_MAX_LANES; i++)
     for (int side = 0; side < 2; side++) fftw_free(road->z[i][side]);
-  free(road);
+  btw_free(road);
 }
 
 int btw_road_lanes(const btw_road *road) { return road->n_lanes; }

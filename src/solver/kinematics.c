@@ -106,21 +106,21 @@ int btw_kin_create(btw_ctx *ctx, const btw_kin_params *p, btw_kin **out) {
 void btw_kin_destroy(btw_kin *k) {
   if (!k) return;
   for (size_t i = 0; i < k->n_ids; i++)
-    if (k->veh[i]) free(k->veh[i]->f), free(k->veh[i]);
-  free(k->veh);
-  free(k->known);
-  free(k->seen);
-  free(k);
+    if (k->veh[i]) btw_free(k->veh[i]->f), btw_free(k->veh[i]);
+  btw_free(k->veh);
+  btw_free(k->known);
+  btw_free(k->seen);
+  btw_free(k);
 }
 
 static int grow_ids(btw_ctx *ctx, btw_kin *k, size_t need) {
   if (need <= k->n_ids) return 0;
   size_t cap = k->n_ids ? k->n_ids : 64;
   while (cap < need) cap *= 2;
-  kin_vehicle **v = realloc(k->veh, cap * sizeof *v);
+  kin_vehicle **v = btw_realloc(ctx, k->veh, cap * sizeof *v);
   if (!v) return btw_fail(ctx, BTW_ENOMEM, "kinematics: out of memory for %zu vehicles", cap);
   k->veh = v;
-  unsigned char *s = realloc(k->seen, cap);
+  unsigned char *s = btw_realloc(ctx, k->seen, cap);
   if (!s) return btw_fail(ctx, BTW_ENOMEM, "kinematics: out of memory for %zu vehicles", cap);
   k->seen = s;
   memset(k->veh + k->n_ids, 0, (cap - k->n_ids) * sizeof *v);
@@ -134,10 +134,10 @@ static kin_frame *frame_at(const kin_vehicle *v, int j) { return &v->f[(v->head 
 static int append(btw_ctx *ctx, kin_vehicle *v, const kin_frame *fr) {
   if (v->count == v->cap) {
     int cap = v->cap ? 2 * v->cap : 32;
-    kin_frame *f = malloc((size_t)cap * sizeof *f);
+    kin_frame *f = btw_malloc(ctx, (size_t)cap * sizeof *f);
     if (!f) return btw_fail(ctx, BTW_ENOMEM, "kinematics: out of memory");
     for (int j = 0; j < v->count; j++) f[j] = *frame_at(v, j);
-    free(v->f);
+    btw_free(v->f);
     v->f = f, v->cap = cap, v->head = 0;
   }
   v->f[(v->head + v->count) % v->cap] = *fr;
@@ -162,11 +162,11 @@ int btw_kin_push(btw_ctx *ctx, btw_kin *k, double t, size_t n, const int *id, co
       v->count = 0, v->head = 0, v->have_piece = 0;
     }
     if (!v) {
-      if (!(v = calloc(1, sizeof *v))) return btw_fail(ctx, BTW_ENOMEM, "kinematics: out of memory");
+      if (!(v = btw_calloc(ctx, 1, sizeof *v))) return btw_fail(ctx, BTW_ENOMEM, "kinematics: out of memory");
       k->veh[id[i]] = v;
       if (k->n_known == k->cap_known) {
         size_t cap = k->cap_known ? 2 * k->cap_known : 64;
-        int *g = realloc(k->known, cap * sizeof *g);
+        int *g = btw_realloc(ctx, k->known, cap * sizeof *g);
         if (!g) return btw_fail(ctx, BTW_ENOMEM, "kinematics: out of memory");
         k->known = g, k->cap_known = cap;
       }
@@ -205,7 +205,7 @@ int btw_kin_push(btw_ctx *ctx, btw_kin *k, double t, size_t n, const int *id, co
   for (size_t j = 0; j < k->n_known; j++) {
     kin_vehicle *v = k->veh[k->known[j]];
     if (!v->alive && v->last_t < keep_from) {
-      free(v->f), free(v);
+      btw_free(v->f), btw_free(v);
       k->veh[k->known[j]] = NULL;
       continue;
     }

@@ -143,14 +143,14 @@ void btw_solver_destroy(btw_solver *s) {
   if (!s) return;
   for (size_t i = 0; i < s->n_slots; i++) {
     btw_vehicle_integ_destroy(s->slots[i].it);
-    free(s->slots[i].w[0].rows);
+    btw_free(s->slots[i].w[0].rows);
   }
-  free(s->slots);
+  btw_free(s->slots);
   void *ptrs[] = {s->q, s->qd, s->qdd, s->qn, s->qdn, s->hb, s->fb, s->qnew, s->r, s->r_old, s->kdiag, s->zero, s->f1, s->f2,
                   s->cdiag, s->keff_diag, s->keff_lu, s->keff_piv, s->max_phi, s->comp, s->slot_of_id, s->active,
                   s->scratch_keep, s->join_idx, s->J, s->X, s->R, s->piv, s->vtmp};
-  for (size_t i = 0; i < sizeof ptrs / sizeof *ptrs; i++) free(ptrs[i]);
-  free(s);
+  for (size_t i = 0; i < sizeof ptrs / sizeof *ptrs; i++) btw_free(ptrs[i]);
+  btw_free(s);
 }
 
 int btw_solver_create(btw_ctx *ctx, const btw_solver_params *p, const btw_modal *modal,
@@ -316,7 +316,7 @@ static int grow_ids(btw_ctx *ctx, btw_solver *s, size_t need) {
   if (need <= s->n_ids) return 0;
   size_t cap = s->n_ids ? s->n_ids : 256;
   while (cap < need) cap *= 2;
-  int *g = realloc(s->slot_of_id, cap * sizeof *g);
+  int *g = btw_realloc(ctx, s->slot_of_id, cap * sizeof *g);
   if (!g) return btw_fail(ctx, BTW_ENOMEM, "solver: out of memory for %zu vehicle ids", cap);
   memset(g + s->n_ids, 0, (cap - s->n_ids) * sizeof *g);
   s->slot_of_id = g;
@@ -328,11 +328,11 @@ static int grow_slots(btw_ctx *ctx, btw_solver *s, size_t need) {
   if (need <= s->cap_slots) return 0;
   size_t cap = s->cap_slots ? 2 * s->cap_slots : 16;
   while (cap < need) cap *= 2;
-  slot *g = realloc(s->slots, cap * sizeof *g);
+  slot *g = btw_realloc(ctx, s->slots, cap * sizeof *g);
   if (!g) return btw_fail(ctx, BTW_ENOMEM, "solver: out of memory for %zu vehicles", cap);
   memset(g + s->cap_slots, 0, (cap - s->cap_slots) * sizeof *g);
   s->slots = g;
-  int *a = realloc(s->active, cap * sizeof *a), *k = realloc(s->scratch_keep, cap * sizeof *k);
+  int *a = btw_realloc(ctx, s->active, cap * sizeof *a), *k = btw_realloc(ctx, s->scratch_keep, cap * sizeof *k);
   if (a) s->active = a;
   if (k) s->scratch_keep = k;
   if (!a || !k) return btw_fail(ctx, BTW_ENOMEM, "solver: out of memory for %zu vehicles", cap);
@@ -558,7 +558,7 @@ static int membership(btw_ctx *ctx, btw_solver *s, size_t n, const btw_solver_in
   if (n > s->cap_join) {
     size_t cap = s->cap_join ? s->cap_join : 64;
     while (cap < n) cap *= 2;
-    int *g = realloc(s->join_idx, cap * sizeof *g);
+    int *g = btw_realloc(ctx, s->join_idx, cap * sizeof *g);
     if (!g) return btw_fail(ctx, BTW_ENOMEM, "solver: out of memory");
     s->join_idx = g, s->cap_join = cap;
   }
@@ -796,7 +796,7 @@ static int step_fast(btw_ctx *ctx, btw_solver *s, double t1) {
 /* ---- the dense monolithic reference ----------------------------------------- */
 static int ensure_dense(btw_ctx *ctx, btw_solver *s, size_t N) {
   if (N <= s->cap_dense) return 0;
-  free(s->J), free(s->X), free(s->R), free(s->piv);
+  btw_free(s->J), btw_free(s->X), btw_free(s->R), btw_free(s->piv);
   s->J = btw_calloc(ctx, N * N, sizeof(double));
   s->X = btw_calloc(ctx, N, sizeof(double));
   s->R = btw_calloc(ctx, N, sizeof(double));
@@ -1101,13 +1101,13 @@ int btw_solver_start(btw_ctx *ctx, btw_solver *s, double t0, size_t n, const btw
       Kf = btw_calloc(ctx, nb * nb, sizeof *Kf);
       piv = btw_calloc(ctx, nb, sizeof *piv);
       if (!Kf || !piv) {
-        free(Kf), free(piv);
+        btw_free(Kf), btw_free(piv);
         return BTW_ENOMEM;
       }
       for (size_t j = 0; j < nb; j++)
         for (size_t i = 0; i < nb; i++) Kf[j * nb + i] = (i == j ? s->kdiag[i] : 0) + s->loads.K_add[j * nb + i];
       if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, (lapack_int)nb, (lapack_int)nb, Kf, (lapack_int)nb, piv) != 0) {
-        free(Kf), free(piv);
+        btw_free(Kf), btw_free(piv);
         return btw_fail(ctx, BTW_EINVAL, "solver: the bridge stiffness with the added aerodynamic stiffness is singular");
       }
     }
@@ -1136,7 +1136,7 @@ int btw_solver_start(btw_ctx *ctx, btw_solver *s, double t0, size_t n, const btw
       }
       if (rc || d <= 1e-12 * scale) break;
     }
-    free(Kf), free(piv);
+    btw_free(Kf), btw_free(piv);
     if (rc) return rc;
     /* q̈ from the equation at rest: f − K q (zero but for the last pass) */
     memset(s->fb, 0, nb * sizeof *s->fb);

@@ -62,9 +62,9 @@ int btw_ca_create(btw_ctx *ctx, const btw_ca_params *p, size_t max_vehicles, btw
   if (!ca) return ctx->status;
   ca->p = *p;
   ca->cap = max_vehicles;
-  ca->grid = malloc((size_t)p->lanes * (size_t)p->cells * sizeof *ca->grid);
-  ca->new_lane = calloc(max_vehicles + 1, sizeof *ca->new_lane);
-  ca->new_v = calloc(max_vehicles + 1, sizeof *ca->new_v);
+  ca->grid = btw_malloc(ctx, (size_t)p->lanes * (size_t)p->cells * sizeof *ca->grid);
+  ca->new_lane = btw_calloc(ctx, max_vehicles + 1, sizeof *ca->new_lane);
+  ca->new_v = btw_calloc(ctx, max_vehicles + 1, sizeof *ca->new_v);
   if (!ca->grid || !ca->new_lane || !ca->new_v) {
     btw_ca_destroy(ca);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory for the traffic grid");
@@ -75,10 +75,10 @@ int btw_ca_create(btw_ctx *ctx, const btw_ca_params *p, size_t max_vehicles, btw
 
 void btw_ca_destroy(btw_ca *ca) {
   if (!ca) return;
-  free(ca->grid);
-  free(ca->new_lane);
-  free(ca->new_v);
-  free(ca);
+  btw_free(ca->grid);
+  btw_free(ca->new_lane);
+  btw_free(ca->new_v);
+  btw_free(ca);
 }
 
 long btw_ca_lane_changes(const btw_ca *ca, int lane) {

@@ -23,7 +23,7 @@
 #include "traffic_impl.h"
 
 void btw_scenario_clear(btw_scenario *sc) {
-  free(sc->flows);
+  btw_free(sc->flows);
   memset(sc, 0, sizeof *sc);
 }
 
@@ -55,22 +55,24 @@ static xmlDocPtr read_xml(btw_ctx *ctx, const char *path, const char *what) {
   return doc;
 }
 
-/* An attribute as a malloc'ed string, NULL when absent. */
-static char *attr(xmlNode *n, const char *name) {
+/* An attribute as a btw_malloc'ed string, NULL when absent; out of memory
+ * (in libxml2 or here) is recorded in *rc (BTW_ENOMEM) and also gives NULL. */
+static char *attr(btw_ctx *ctx, int *rc, xmlNode *n, const char *name) {
+  if (!xmlHasProp(n, BAD_CAST name)) return NULL;
   xmlChar *v = xmlGetProp(n, BAD_CAST name);
-  if (!v) return NULL;
-  char *s = strdup((const char *)v);
+  char *s = v ? btw_strdup(ctx, (const char *)v) : NULL;
   xmlFree(v);
+  if (!s) *rc = btw_fail(ctx, BTW_ENOMEM, "out of memory reading attribute '%s'", name);
   return s;
 }
 
-static int number(xmlNode *n, const char *name, double *out) {
-  char *s = attr(n, name);
+static int number(btw_ctx *ctx, int *rc, xmlNode *n, const char *name, double *out) {
+  char *s = attr(ctx, rc, n, name);
   if (!s) return 0;
   char *end = NULL;
   double v = strtod(s, &end);
   int ok = end != s && *end == '\0' && isfinite(v);
-  free(s);
+  btw_free(s);
   if (!ok) return -1;
   *out = v;
   return 1;
@@ -79,7 +81,7 @@ static int number(xmlNode *n, const char *name, double *out) {
 static int add_flow(btw_ctx *ctx, btw_scenario *sc, const btw_scenario_flow *f) {
   if (sc->n_flows == sc->cap) {
     size_t cap = sc->cap ? 2 * sc->cap : 16;
-    btw_scenario_flow *g = realloc(sc->flows, cap * sizeof *g);
+    btw_scenario_flow *g = btw_realloc(ctx, sc->flows, cap * sizeof *g);
     if (!g) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
     sc->flows = g;
     sc->cap = cap;
@@ -89,14 +91,14 @@ static int add_flow(btw_ctx *ctx, btw_scenario *sc, const btw_scenario_flow *f) 
 }
 
 /* SUMO's departLane as a lane index, -1 when it is not a number. */
-static int depart_lane(xmlNode *n) {
-  char *s = attr(n, "departLane");
+static int depart_lane(btw_ctx *ctx, int *rc, xmlNode *n) {
+  char *s = attr(ctx, rc, n, "departLane");
   int lane = -1;
   if (s) {
     char *end = NULL;
     long v = strtol(s, &end, 10);
     if (end != s && *end == '\0' && v >= 0 && v < 64) lane = (int)v;
-    free(s);
+    btw_free(s);
   }
   return lane;
 }
@@ -109,28 +111,28 @@ static int read_demand(btw_ctx *ctx, const char *path, btw_scenario *sc) {
   for (xmlNode *n = xmlDocGetRootElement(doc)->children; n && !rc; n = n->next) {
     if (n->type != XML_ELEMENT_NODE) continue;
     const char *name = (const char *)n->name;
-    btw_scenario_flow f = {.lane = depart_lane(n), .begin_s = 0, .end_s = 0, .rate_per_s = 0,
+    btw_scenario_flow f = {.lane = depart_lane(ctx, &rc, n), .begin_s = 0, .end_s = 0, .rate_per_s = 0,
                            .line = (int)xmlGetLineNo(n)};
     if (!strcmp(name, "vehicle") || !strcmp(name, "trip")) {
       double t = 0;
-      if (number(n, "depart", &t) != 1) { /* "triggered", "now", ...: not a known time */
+      if (number(ctx, &rc, n, "depart", &t) != 1) { /* "triggered", "now", ...: not a known time */
         sc->unknown++;
         continue;
       }
       f.begin_s = f.end_s = t;
       f.single = 1;
-      rc = add_flow(ctx, sc, &f);
+      if (!rc) rc = add_flow(ctx, sc, &f);
     } else if (!strcmp(name, "flow")) {
       double b = 0, e = 86400, x = 0; /* SUMO's default end: 24 h */
-      int bad = number(n, "begin", &b) < 0 || number(n, "end", &e) < 0;
+      int bad = number(ctx, &rc, n, "begin", &b) < 0 || number(ctx, &rc, n, "end", &e) < 0;
       int k;
-      if ((k = number(n, "vehsPerHour", &x)) != 0) {
+      if ((k = number(ctx, &rc, n, "vehsPerHour", &x)) != 0) {
         f.rate_per_s = x / 3600.0;
-      } else if ((k = number(n, "period", &x)) != 0) {
+      } else if ((k = number(ctx, &rc, n, "period", &x)) != 0) {
         f.rate_per_s = x > 0 ? 1.0 / x : 0;
-      } else if ((k = number(n, "probability", &x)) != 0) {
+      } else if ((k = number(ctx, &rc, n, "probability", &x)) != 0) {
         f.rate_per_s = x; /* per second */
-      } else if ((k = number(n, "number", &x)) != 0) {
+      } else if ((k = number(ctx, &rc, n, "number", &x)) != 0) {
         f.rate_per_s = e > b ? x / (e - b) : 0;
         f.number = x;
       }
@@ -140,7 +142,7 @@ static int read_demand(btw_ctx *ctx, const char *path, btw_scenario *sc) {
       }
       f.begin_s = b;
       f.end_s = e;
-      rc = add_flow(ctx, sc, &f);
+      if (!rc) rc = add_flow(ctx, sc, &f);
     }
   }
   xmlFreeDoc(doc);
@@ -151,9 +153,9 @@ static int read_demand(btw_ctx *ctx, const char *path, btw_scenario *sc) {
  * `demand`). */
 static int option_files(btw_ctx *ctx, const char *sumocfg, xmlNode *opt, int demand,
                         btw_scenario *sc) {
-  char *value = attr(opt, "value");
-  if (!value) return 0;
   int rc = 0;
+  char *value = attr(ctx, &rc, opt, "value");
+  if (!value) return rc;
   char *save = NULL;
   for (char *w = strtok_r(value, ",;", &save); w && !rc; w = strtok_r(NULL, ",;", &save)) {
     while (*w == ' ' || *w == '\t' || *w == '\n') w++;
@@ -171,9 +173,9 @@ static int option_files(btw_ctx *ctx, const char *sumocfg, xmlNode *opt, int dem
                     xmlGetLineNo(opt), (const char *)opt->name, w, path, strerror(errno));
     else if (demand)
       rc = read_demand(ctx, path, sc);
-    free(path);
+    btw_free(path);
   }
-  free(value);
+  btw_free(value);
   return rc;
 }
 

@@ -749,12 +749,12 @@ extern "C" {
 int btw_sumo_state_alloc(btw_ctx *ctx, btw_sumo_state *st, size_t cap) {
   std::memset(st, 0, sizeof *st);
   st->cap = cap;
-  st->slot = (int *)std::calloc(cap + 1, sizeof(int));
-  st->edge = (int *)std::calloc(cap + 1, sizeof(int));
-  st->lane = (int *)std::calloc(cap + 1, sizeof(int));
-  st->vtype = (int *)std::calloc(cap + 1, sizeof(int));
-  st->pos = (double *)std::calloc(cap + 1, sizeof(double));
-  st->speed = (double *)std::calloc(cap + 1, sizeof(double));
+  st->slot = (int *)btw_calloc(ctx, cap + 1, sizeof(int));
+  st->edge = (int *)btw_calloc(ctx, cap + 1, sizeof(int));
+  st->lane = (int *)btw_calloc(ctx, cap + 1, sizeof(int));
+  st->vtype = (int *)btw_calloc(ctx, cap + 1, sizeof(int));
+  st->pos = (double *)btw_calloc(ctx, cap + 1, sizeof(double));
+  st->speed = (double *)btw_calloc(ctx, cap + 1, sizeof(double));
   if (!st->slot || !st->edge || !st->lane || !st->vtype || !st->pos || !st->speed) {
     btw_sumo_state_free(st);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory for %zu vehicle states", cap);
@@ -763,8 +763,8 @@ int btw_sumo_state_alloc(btw_ctx *ctx, btw_sumo_state *st, size_t cap) {
 }
 
 void btw_sumo_state_free(btw_sumo_state *st) {
-  std::free(st->slot), std::free(st->edge), std::free(st->lane);
-  std::free(st->vtype), std::free(st->pos), std::free(st->speed);
+  btw_free(st->slot), btw_free(st->edge), btw_free(st->lane);
+  btw_free(st->vtype), btw_free(st->pos), btw_free(st->speed);
   std::memset(st, 0, sizeof *st);
 }
 

@@ -48,33 +48,33 @@ void btw_traffic_config_defaults(btw_traffic_config *tc) {
 }
 
 void btw_traffic_config_clear(btw_traffic_config *tc) {
-  free(tc->sumocfg);
-  for (size_t i = 0; i < tc->n_route_edges; i++) free(tc->route_edges[i]);
-  free(tc->route_edges);
-  for (size_t i = 0; i < tc->n_classes; i++) free(tc->class_vtype[i]), free(tc->class_where[i]);
-  free(tc->collision_output);
+  btw_free(tc->sumocfg);
+  for (size_t i = 0; i < tc->n_route_edges; i++) btw_free(tc->route_edges[i]);
+  btw_free(tc->route_edges);
+  for (size_t i = 0; i < tc->n_classes; i++) btw_free(tc->class_vtype[i]), btw_free(tc->class_where[i]);
+  btw_free(tc->collision_output);
   memset(tc, 0, sizeof *tc);
 }
 
 static int split_words(btw_ctx *ctx, const char *s, char ***out, size_t *n) {
   *out = NULL;
   *n = 0;
-  char *copy = strdup(s), *save = NULL;
+  char *copy = btw_strdup(ctx, s), *save = NULL;
   if (!copy) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   size_t cap = 0;
   for (char *w = strtok_r(copy, " \t\n,", &save); w; w = strtok_r(NULL, " \t\n,", &save)) {
     if (*n == cap) {
       cap = cap ? 2 * cap : 8;
-      char **g = realloc(*out, cap * sizeof *g);
+      char **g = btw_realloc(ctx, *out, cap * sizeof *g);
       if (!g) {
-        free(copy);
+        btw_free(copy);
         return btw_fail(ctx, BTW_ENOMEM, "out of memory");
       }
       *out = g;
     }
-    (*out)[(*n)++] = strdup(w);
+    (*out)[(*n)++] = btw_strdup(ctx, w);
   }
-  free(copy);
+  btw_free(copy);
   return 0;
 }
 
@@ -158,7 +158,7 @@ int btw_traffic_config_read(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_n
     static const char *const ids[] = {"heavy_truck", "light_truck", "sedan"};
     static const double shares[] = {0.2, 0.2, 0.6};
     for (size_t i = 0; i < 3; i++) {
-      tc->class_vtype[i] = strdup(ids[i]);
+      tc->class_vtype[i] = btw_strdup(ctx, ids[i]);
       tc->class_share[i] = shares[i];
     }
     tc->n_classes = 3;
@@ -173,7 +173,7 @@ int btw_traffic_config_read(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_n
     if (rc) return rc;
     if (tc->n_classes == BTW_MAX_CLASSES)
       return btw_cfg_fail(ctx, cfg, c, "more than %d classes", BTW_MAX_CLASSES);
-    tc->class_vtype[tc->n_classes] = strdup(vt);
+    tc->class_vtype[tc->n_classes] = btw_strdup(ctx, vt);
     tc->class_where[tc->n_classes] =
         btw_strdup_printf(ctx, "%s:%d: <class>", btw_config_file(cfg), btw_cfg_line(c));
     tc->class_share[tc->n_classes++] = share;
@@ -234,12 +234,12 @@ static int ensure_slots(btw_ctx *ctx, btw_traffic *t, size_t need) {
   int **ints[] = {&t->slot_v, &t->slot_vprev, &t->slot_expect_front, &t->slot_controlled,
                   &t->slot_cmd};
   for (size_t k = 0; k < sizeof ints / sizeof *ints; k++) {
-    int *g = realloc(*ints[k], cap * sizeof *g);
+    int *g = btw_realloc(ctx, *ints[k], cap * sizeof *g);
     if (!g) return btw_fail(ctx, BTW_ENOMEM, "out of memory for %zu vehicles", cap);
     for (size_t i = t->slot_cap; i < cap; i++) g[i] = (k == 2 || k == 4) ? -1 : 0;
     *ints[k] = g;
   }
-  double *d = realloc(t->slot_speed_mps, cap * sizeof *d);
+  double *d = btw_realloc(ctx, t->slot_speed_mps, cap * sizeof *d);
   if (!d) return btw_fail(ctx, BTW_ENOMEM, "out of memory for %zu vehicles", cap);
   for (size_t i = t->slot_cap; i < cap; i++) d[i] = 0;
   t->slot_speed_mps = d;
@@ -252,13 +252,13 @@ static int alloc_step_arrays(btw_ctx *ctx, btw_traffic *t, size_t cap) {
   int **ints[] = {&t->lane, &t->front, &t->v, &t->vprev, &t->len, &t->vclass, &t->id,
                   &t->set_slot};
   for (size_t k = 0; k < sizeof ints / sizeof *ints; k++)
-    if (!(*ints[k] = calloc(cap + 1, sizeof(int))))
+    if (!(*ints[k] = btw_calloc(ctx, cap + 1, sizeof(int))))
       return btw_fail(ctx, BTW_ENOMEM, "out of memory for %zu vehicles", cap);
   double **dbl[] = {&t->s_m, &t->v_mps, &t->a_mps2, &t->set_mps};
   for (size_t k = 0; k < sizeof dbl / sizeof *dbl; k++)
-    if (!(*dbl[k] = calloc(cap + 1, sizeof(double))))
+    if (!(*dbl[k] = btw_calloc(ctx, cap + 1, sizeof(double))))
       return btw_fail(ctx, BTW_ENOMEM, "out of memory for %zu vehicles", cap);
-  if (!(t->changed = calloc(cap + 1, 1))) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
+  if (!(t->changed = btw_calloc(ctx, cap + 1, 1))) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   return btw_sumo_state_alloc(ctx, &t->st, cap);
 }
 
@@ -275,16 +275,16 @@ void btw_traffic_destroy(btw_traffic *t) {
                   t->slot_speed_mps, t->slot_cmd, t->lane, t->front, t->v, t->vprev, t->len,
                   t->vclass, t->id, t->set_slot, t->set_mps, t->changed, t->s_m, t->v_mps,
                   t->a_mps2, t->start_front};
-  for (size_t k = 0; k < sizeof ptrs / sizeof *ptrs; k++) free(ptrs[k]);
-  free(t);
+  for (size_t k = 0; k < sizeof ptrs / sizeof *ptrs; k++) btw_free(ptrs[k]);
+  btw_free(t);
 }
 
 /* The road from the route's edges: offsets, lanes, a whole number of cells. */
 static int setup_road(btw_ctx *ctx, btw_traffic *t, const btw_traffic_config *tc) {
   size_t ne = btw_sumo_edge_count(t->sumo);
   t->n_edges = (int)ne;
-  t->edge_of_route = calloc(tc->n_route_edges, sizeof *t->edge_of_route);
-  t->edge_offset = malloc(ne * sizeof *t->edge_offset);
+  t->edge_of_route = btw_calloc(ctx, tc->n_route_edges, sizeof *t->edge_of_route);
+  t->edge_offset = btw_malloc(ctx, ne * sizeof *t->edge_offset);
   if (!t->edge_of_route || !t->edge_offset) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   for (size_t e = 0; e < ne; e++) t->edge_offset[e] = NAN;
   double s = 0;
@@ -319,8 +319,8 @@ static int setup_road(btw_ctx *ctx, btw_traffic *t, const btw_traffic_config *tc
 
 static int setup_classes(btw_ctx *ctx, btw_traffic *t, const btw_traffic_config *tc) {
   size_t nv = btw_sumo_vtype_count(t->sumo);
-  t->class_of_vtype = malloc((nv + 1) * sizeof *t->class_of_vtype);
-  t->class_len = calloc(tc->n_classes + 1, sizeof *t->class_len);
+  t->class_of_vtype = btw_malloc(ctx, (nv + 1) * sizeof *t->class_of_vtype);
+  t->class_len = btw_calloc(ctx, tc->n_classes + 1, sizeof *t->class_len);
   if (!t->class_of_vtype || !t->class_len) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   for (size_t i = 0; i < nv; i++) t->class_of_vtype[i] = -1;
   for (size_t c = 0; c < tc->n_classes; c++) {
@@ -381,8 +381,8 @@ static int populate_ring(btw_ctx *ctx, btw_traffic *t, const btw_traffic_config 
   int min_len = t->class_len[0];
   for (size_t c = 1; c < tc->n_classes; c++) if (t->class_len[c] < min_len) min_len = t->class_len[c];
   size_t cap = (size_t)target + 1;
-  int *cls = malloc(cap * sizeof *cls), *lane_of = malloc(cap * sizeof *lane_of);
-  long *used = calloc((size_t)lanes, sizeof *used);
+  int *cls = btw_malloc(ctx, cap * sizeof *cls), *lane_of = btw_malloc(ctx, cap * sizeof *lane_of);
+  long *used = btw_calloc(ctx, (size_t)lanes, sizeof *used);
   int rc = 0;
   if (!cls || !lane_of || !used) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
   size_t n = 0;
@@ -416,19 +416,19 @@ static int populate_ring(btw_ctx *ctx, btw_traffic *t, const btw_traffic_config 
   if (!rc && n > t->cap) rc = btw_fail(ctx, BTW_EINTERNAL, "too many vehicles");
   /* Per lane: a uniformly random arrangement of the lane's vehicles and its
    * empty cells around the ring (shuffle blocks, then a random rotation). */
-  int *blocks = rc ? NULL : malloc(((size_t)L + 1) * sizeof *blocks);
+  int *blocks = rc ? NULL : btw_malloc(ctx, ((size_t)L + 1) * sizeof *blocks);
   if (!rc && !blocks) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
   char route_id[64];
   /* one route per starting edge, the ring repeated long enough for the run */
   long laps = (long)ceil((double)(t->total_rule_steps + 2) * tc->rule.v_max * tc->cell_m / t->length_m) + 2;
   size_t ne = (size_t)laps * tc->n_route_edges;
   for (int k = 0; !rc && k < (int)tc->n_route_edges; k++) {
-    int *edges = malloc(ne * sizeof *edges);
+    int *edges = btw_malloc(ctx, ne * sizeof *edges);
     if (!edges) { rc = btw_fail(ctx, BTW_ENOMEM, "out of memory"); break; }
     for (size_t j = 0; j < ne; j++) edges[j] = t->edge_of_route[((size_t)k + j) % tc->n_route_edges];
     snprintf(route_id, sizeof route_id, "btw_ring_%d", k);
     rc = btw_sumo_add_route(ctx, t->sumo, route_id, edges, ne);
-    free(edges);
+    btw_free(edges);
   }
   for (int l = 0; !rc && l < lanes; l++) {
     size_t nb = 0;
@@ -459,10 +459,10 @@ static int populate_ring(btw_ctx *ctx, btw_traffic *t, const btw_traffic_config 
       if (!rc) t->slot_expect_front[slot] = front;
     }
   }
-  free(blocks);
-  free(cls);
-  free(lane_of);
-  free(used);
+  btw_free(blocks);
+  btw_free(cls);
+  btw_free(lane_of);
+  btw_free(used);
   if (rc) return rc;
   btw_debug(ctx, "traffic: %zu vehicles on %d cells x %d lanes (occupancy %.4f)", n, L, lanes,
             (double)occupied / ((double)L * lanes));
@@ -476,7 +476,7 @@ int btw_traffic_create(btw_ctx *ctx, const btw_traffic_config *tc, btw_traffic *
   t->cfg = *tc;
   int rc = 0;
   if (tc->boundary == BTW_BOUNDARY_OPEN && tc->substeps != 1) {
-    free(t);
+    btw_free(t);
     /* SUMO inserts flow vehicles at any SUMO step; off the whole second
      * they would start between cells. */
     return btw_fail(ctx, BTW_EINVAL, "substeps = %d: the open boundary runs SUMO at the rule's 1 s step (substeps 1)",
@@ -511,7 +511,7 @@ int btw_traffic_create(btw_ctx *ctx, const btw_traffic_config *tc, btw_traffic *
   if (!rc) rc = btw_ca_create(ctx, &t->cfg.rule, cap, &t->ca);
   t->rule_only = tc->boundary == BTW_BOUNDARY_PERIODIC && !tc->sumo_warmup && t->cfg.warmup_steps >= 3;
   t->switch_step = t->cfg.warmup_steps - 2;
-  if (!rc && t->rule_only && !(t->start_front = calloc(cap + 1, sizeof *t->start_front)))
+  if (!rc && t->rule_only && !(t->start_front = btw_calloc(ctx, cap + 1, sizeof *t->start_front)))
     rc = btw_fail(ctx, BTW_ENOMEM, "out of memory for %zu vehicles", cap);
   if (!rc && tc->boundary == BTW_BOUNDARY_PERIODIC) rc = populate_ring(ctx, t, tc);
   if (rc) {

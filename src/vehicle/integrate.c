@@ -49,7 +49,7 @@ struct btw_vehicle_integ {
   int trial_ok;  /* the last trial converged and may be accepted */
 };
 
-void btw_vehicle_integ_destroy(btw_vehicle_integ *it) { free(it); /* one block (create) */ }
+void btw_vehicle_integ_destroy(btw_vehicle_integ *it) { btw_free(it); /* one block (create) */ }
 
 /* Keff and the scales of v; the state is undefined until an init. */
 static void set_vehicle(btw_vehicle_integ *it, const btw_vehicle *v) {
@@ -78,7 +78,7 @@ int btw_vehicle_integ_create(btw_ctx *ctx, const btw_vehicle *v, double dt,
                s_wf = ROUND((size_t)v->n_wheels * sizeof(btw_wheel_force));
 #undef ROUND
   const size_t total = s_it + 2 * s_mat + s_piv + 10 * s_vec + 2 * s_wf;
-  char *blk = aligned_alloc(line, total);
+  char *blk = btw_malloc_aligned(ctx, line, total);
   if (!blk) return btw_fail(ctx, BTW_ENOMEM, "out of memory for a vehicle integrator (%zu bytes)", total);
   memset(blk, 0, total);
   btw_vehicle_integ *it = (btw_vehicle_integ *)blk;

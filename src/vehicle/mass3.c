@@ -51,7 +51,7 @@ static void mass3_destroy(void *impl) {
   mass3 *m = impl;
   if (!m) return;
   veh_store_free(&m->st);
-  free(m);
+  btw_free(m);
 }
 
 BTW_HOT static int mass3_contact(const btw_vehicle *v, const btw_vehicle_motion *mo, const double *q,

@@ -146,7 +146,7 @@ static void truck_destroy(void *impl) {
   truck *t = impl;
   if (!t) return;
   veh_store_free(&t->st);
-  free(t);
+  btw_free(t);
 }
 
 BTW_HOT static int truck_contact(const btw_vehicle *v, const btw_vehicle_motion *m, const double *q,

@@ -37,8 +37,8 @@ int veh_store_alloc(btw_ctx *ctx, veh_store *s, int n, int nw, int n_out) {
 }
 
 void veh_store_free(veh_store *s) {
-  free(s->M), free(s->C), free(s->K), free(s->fg), free(s->out_maps);
-  free(s->wheels), free(s->outputs), free(s->dof_names);
+  btw_free(s->M), btw_free(s->C), btw_free(s->K), btw_free(s->fg), btw_free(s->out_maps);
+  btw_free(s->wheels), btw_free(s->outputs), btw_free(s->dof_names);
   memset(s, 0, sizeof *s);
 }
 
@@ -252,7 +252,7 @@ int btw_vehicle_create(btw_ctx *ctx, const btw_vtype *vt, const btw_vehicle_opts
 void btw_vehicle_destroy(btw_vehicle *v) {
   if (!v) return;
   if (v->ops && v->ops->destroy_impl) v->ops->destroy_impl(v->impl);
-  free(v);
+  btw_free(v);
 }
 
 /* ---- helpers over the interface --------------------------------------- */
@@ -323,7 +323,7 @@ int btw_vehicle_tangent(btw_ctx *ctx, const btw_vehicle *v, const btw_wheel_inpu
   btw_wheel_force *wf = btw_calloc(ctx, (size_t)v->n_wheels, sizeof *wf);
   double *qd = btw_calloc(ctx, (size_t)n, sizeof *qd);
   if (!wf || !qd) {
-    free(wf), free(qd);
+    btw_free(wf), btw_free(qd);
     return BTW_ENOMEM;
   }
   btw_vehicle_motion m = {.s = 0, .speed = 0};
@@ -332,7 +332,7 @@ int btw_vehicle_tangent(btw_ctx *ctx, const btw_vehicle *v, const btw_wheel_inpu
     memcpy(Kt, v->K, (size_t)n * (size_t)n * sizeof *Kt);
     add_wheel_tangent(v, wf, 1, 0, Kt);
   }
-  free(wf), free(qd);
+  btw_free(wf), btw_free(qd);
   return rc;
 }
 
@@ -410,7 +410,7 @@ int btw_vehicle_static(btw_ctx *ctx, const btw_vehicle *v, const btw_vehicle_mot
   rc = btw_fail(ctx, BTW_ENUMERIC, "vType '%s': static equilibrium did not converge in 100 Newton iterations",
                 v->type_id ? v->type_id : "?");
 done:
-  free(A), free(R), free(qd), free(qt), free(dq), free(piv), free(wf);
+  btw_free(A), btw_free(R), btw_free(qd), btw_free(qt), btw_free(dq), btw_free(piv), btw_free(wf);
   return rc;
 }
 
@@ -436,7 +436,7 @@ int btw_vehicle_frequencies(btw_ctx *ctx, const btw_vehicle *v, const btw_wheel_
     for (int i = 0; !rc && i < n; i++)
       freq_hz[i] = freq_hz[i] > 0 ? sqrt(freq_hz[i]) / (2 * VEH_PI) : -sqrt(-freq_hz[i]) / (2 * VEH_PI);
   }
-  free(A), free(B);
+  btw_free(A), btw_free(B);
   return rc;
 }
 

@@ -144,7 +144,7 @@ typedef struct quad {
   double *phi;        /* n × 3 × nm: rows w, v, θ */
 } quad;
 
-static void quad_free(quad *q) { free(q->x), free(q->w), free(q->field_j), free(q->phi); }
+static void quad_free(quad *q) { btw_free(q->x), btw_free(q->w), btw_free(q->field_j), btw_free(q->phi); }
 
 static int quad_build(btw_ctx *ctx, const btw_modal *m, double Ld, const btw_wind_field *f, quad *q) {
   memset(q, 0, sizeof *q);
@@ -175,9 +175,9 @@ static int quad_build(btw_ctx *ctx, const btw_modal *m, double Ld, const btw_win
 }
 
 /* G += Σ_x w φᵀ E φ for a 3×3 E (row-major) constant along the deck. */
-static void assemble(const quad *q, size_t nm, const double E[9], double *G) {
-  double *Y = malloc(3 * nm * sizeof *Y);
-  if (!Y) return;
+static int assemble(btw_ctx *ctx, const quad *q, size_t nm, const double E[9], double *G) {
+  double *Y = btw_malloc(ctx, 3 * nm * sizeof *Y);
+  if (!Y) return BTW_ENOMEM;
   for (size_t i = 0; i < q->n; i++) {
     const double *ph = q->phi + i * 3 * nm;
     for (int a = 0; a < 3; a++)
@@ -187,7 +187,8 @@ static void assemble(const quad *q, size_t nm, const double E[9], double *G) {
     cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nm, (int)nm, 3, 1.0, ph, (int)nm, Y, (int)nm, 1.0,
                 G, (int)nm);
   }
-  free(Y);
+  btw_free(Y);
+  return 0;
 }
 
 /* E = T S A S' T: Scanlan's (L,D,M) on (h,p,α) into btwsim's (Fz,Fy,Mx) on (w,v,θ). */
@@ -210,9 +211,9 @@ static int rfa_fit(btw_ctx *ctx, const btw_deck_section *s, double Klo, double K
   }
   memset(coef, 0, NT * 9 * sizeof(double));
   *err = 0;
-  double *A = malloc((size_t)rows * nu * sizeof *A), *b = malloc((size_t)rows * sizeof *b);
+  double *A = btw_malloc(ctx, (size_t)rows * nu * sizeof *A), *b = btw_malloc(ctx, (size_t)rows * sizeof *b);
   if (!A || !b) {
-    free(A), free(b);
+    btw_free(A), btw_free(b);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   }
   for (int e = 0; e < 9; e++) {
@@ -234,7 +235,7 @@ static int rfa_fit(btw_ctx *ctx, const btw_deck_section *s, double Klo, double K
     }
     lapack_int info = LAPACKE_dgels(LAPACK_COL_MAJOR, 'N', rows, nu, 1, A, rows, b, rows);
     if (info != 0) {
-      free(A), free(b);
+      btw_free(A), btw_free(b);
       return btw_fail(ctx, BTW_ENUMERIC, "wind: rational-function fit failed (LAPACK dgels info %d)", (int)info);
     }
     for (int u = 0; u < nu; u++) coef[u][e] = b[u];
@@ -247,7 +248,7 @@ static int rfa_fit(btw_ctx *ctx, const btw_deck_section *s, double Klo, double K
       *err = fmax(*err, hypot(fr - re[k][e], fi - im[k][e]) / scale);
     }
   }
-  free(A), free(b);
+  btw_free(A), btw_free(b);
   return 0;
 }
 
@@ -342,17 +343,17 @@ static int build_buffeting(btw_ctx *ctx, btw_wind_deck *d, const btw_wind_params
   }
   for (size_t i = 0; i < nm * L; i++) d->fb[i] = (float)b.acc[i];
 done:
-  free(b.qi_of_field), free(b.acc), free(b.S), free(b.Wt);
+  btw_free(b.qi_of_field), btw_free(b.acc), btw_free(b.S), btw_free(b.Wt);
   return rc;
 }
 
 /* ---- creation ------------------------------------------------------------ */
 void btw_wind_deck_destroy(btw_wind_deck *d) {
   if (!d) return;
-  free(d->f_steady), free(d->fb), free(d->G0), free(d->G1), free(d->C_add), free(d->K_add), free(d->q_acc);
-  free(d->H), free(d->cvec);
-  for (int l = 0; l < MAX_LAGS; l++) free(d->Gl[l]), free(d->x_acc[l]);
-  free(d);
+  btw_free(d->f_steady), btw_free(d->fb), btw_free(d->G0), btw_free(d->G1), btw_free(d->C_add), btw_free(d->K_add), btw_free(d->q_acc);
+  btw_free(d->H), btw_free(d->cvec);
+  for (int l = 0; l < MAX_LAGS; l++) btw_free(d->Gl[l]), btw_free(d->x_acc[l]);
+  btw_free(d);
 }
 
 int btw_wind_deck_create(btw_ctx *ctx, const btw_wind_params *p, const btw_deck_section *s, const btw_modal *m,
@@ -365,7 +366,7 @@ int btw_wind_deck_create(btw_ctx *ctx, const btw_wind_params *p, const btw_deck_
   if (s->n_lags < 1 || s->n_lags > MAX_LAGS)
     return btw_fail(ctx, BTW_EINVAL, "deck aerodynamics: %d lag terms: expected 1 to %d", s->n_lags, MAX_LAGS);
   if (!(Ld > 0)) return btw_fail(ctx, BTW_EINVAL, "deck aerodynamics: deck length %g m: expected > 0", Ld);
-  btw_wind_deck *d = calloc(1, sizeof *d);
+  btw_wind_deck *d = btw_calloc(ctx, 1, sizeof *d);
   if (!d) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   size_t nm = btw_modal_n_modes(m);
   d->nm = nm;
@@ -373,7 +374,7 @@ int btw_wind_deck_create(btw_ctx *ctx, const btw_wind_params *p, const btw_deck_
   d->Un = p->U * fabs(sb), d->B = s->B_m, d->sgn = sb < 0 ? -1 : 1;
   d->se = s->self_excited;
   d->n_lags = s->n_lags;
-  quad q;
+  quad q = {0};
   d->f_steady = btw_calloc(ctx, nm, sizeof *d->f_steady);
   d->G0 = btw_calloc(ctx, nm * nm, sizeof *d->G0);
   d->G1 = btw_calloc(ctx, nm * nm, sizeof *d->G1);
@@ -404,22 +405,25 @@ int btw_wind_deck_create(btw_ctx *ctx, const btw_wind_params *p, const btw_deck_
     if ((rc = rfa_fit(ctx, s, Klo, Khi, d->n_lags, dl, coef, &d->rfa_err))) goto fail;
     double E[9], tmp[9], UB = B / d->Un;
     physical(qd * B, B, sg, coef[0], E);
-    assemble(&q, nm, E, d->G0);
+    if ((rc = assemble(ctx, &q, nm, E, d->G0))) goto fail;
     for (int e = 0; e < 9; e++) tmp[e] = coef[1][e] * UB;
     physical(qd * B, B, sg, tmp, E);
-    assemble(&q, nm, E, d->G1);
+    if ((rc = assemble(ctx, &q, nm, E, d->G1))) goto fail;
     double *G2 = btw_calloc(ctx, nm * nm, sizeof *G2);
     if (!G2) {
       rc = BTW_ENOMEM;
       goto fail;
     }
     physical(qd * B, B, sg, coef[2], E);
-    assemble(&q, nm, E, G2);
+    if ((rc = assemble(ctx, &q, nm, E, G2))) {
+      btw_free(G2);
+      goto fail;
+    }
     for (size_t c = 0; c < nm; c++) { /* A2 s̄² at column c's own frequency: s̄² = −(Bω_c/U)² */
       double Kc = B * om[c] / d->Un;
       for (size_t r = 0; r < nm; r++) d->G0[c * nm + r] -= Kc * Kc * G2[c * nm + r];
     }
-    free(G2);
+    btw_free(G2);
     for (int l = 0; l < d->n_lags; l++) {
       d->Gl[l] = btw_calloc(ctx, nm * nm, sizeof *d->Gl[l]);
       d->x_acc[l] = btw_calloc(ctx, nm, sizeof *d->x_acc[l]);
@@ -428,12 +432,16 @@ int btw_wind_deck_create(btw_ctx *ctx, const btw_wind_params *p, const btw_deck_
         goto fail;
       }
       physical(qd * B, B, sg, coef[3 + l], E);
-      assemble(&q, nm, E, d->Gl[l]);
+      if ((rc = assemble(ctx, &q, nm, E, d->Gl[l]))) goto fail;
       d->lam[l] = dl[l] / UB;
     }
   } else if (d->Un > 0 && d->se == BTW_SE_MODAL) {
     d->C_add = btw_calloc(ctx, nm * nm, sizeof *d->C_add);
     d->K_add = btw_calloc(ctx, nm * nm, sizeof *d->K_add);
+    if (!d->C_add || !d->K_add) {
+      rc = BTW_ENOMEM;
+      goto fail;
+    }
     for (size_t c = 0; c < nm; c++) {
       double re[9], im[9], E[2][9], K = B * om[c] / d->Un;
       qhat(s, K, re, im);

@@ -77,7 +77,7 @@ static double psd_integral(const btw_wind_params *p, int c, double fa, double fb
 }
 
 static void comp_free(comp_data *d) {
-  free(d->col), free(d->amp), free(d->a), free(d->cph), free(d->sph), free(d->target), free(d->gam);
+  btw_free(d->col), btw_free(d->amp), btw_free(d->a), btw_free(d->cph), btw_free(d->sph), btw_free(d->target), btw_free(d->gam);
   fftw_free(d->data);
   memset(d, 0, sizeof *d);
 }
@@ -85,11 +85,11 @@ static void comp_free(comp_data *d) {
 void btw_wind_field_destroy(btw_wind_field *f) {
   if (!f) return;
   for (int c = 0; c < 2; c++) comp_free(&f->comp[c]);
-  free(f->run), free(f->run2);
+  btw_free(f->run), btw_free(f->run2);
   if (f->plan) fftw_destroy_plan(f->plan);
   fftw_free(f->spec);
   fftw_free(f->out);
-  free(f);
+  btw_free(f);
 }
 
 /* Phase method: one amplitude per fine frequency, the bin's integral. */
@@ -242,7 +242,7 @@ int btw_wind_field_create(btw_ctx *ctx, const btw_wind_params *p, btw_wind_field
   *out = NULL;
   int rc = btw_wind_params_check(ctx, p, "wind");
   if (rc) return rc;
-  btw_wind_field *f = calloc(1, sizeof *f);
+  btw_wind_field *f = btw_calloc(ctx, 1, sizeof *f);
   if (!f) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   f->p = *p;
   double ext = p->x_to_m - p->x_from_m;
@@ -451,6 +451,6 @@ int wind_field_foreach(btw_ctx *ctx, const btw_wind_field *cf, wind_series_cb cb
   if (!fu.tmp) return BTW_ENOMEM;
   int rc = 0;
   for (int c = 0; c < 2 && !rc; c++) rc = generate(f, c, foreach_sink, &fu);
-  free(fu.tmp);
+  btw_free(fu.tmp);
   return rc;
 }

@@ -200,17 +200,17 @@ void btw_wind_destroy(btw_wind *w) {
   if (!w) return;
   btw_wind_field_destroy(w->field);
   btw_wind_deck_destroy(w->deck);
-  for (size_t i = 0; w->ids && i < w->n_vt; i++) free(w->ids[i]);
-  free(w->ids);
-  free(w->aero);
-  free(w);
+  for (size_t i = 0; w->ids && i < w->n_vt; i++) btw_free(w->ids[i]);
+  btw_free(w->ids);
+  btw_free(w->aero);
+  btw_free(w);
 }
 
 int btw_wind_create(btw_ctx *ctx, const btw_wind_params *p, const btw_deck_section *s, const btw_bridge *b,
                     const btw_vtype_set *vts, const double *area, const double *h, double deck_start_road,
                     btw_wind **out) {
   *out = NULL;
-  btw_wind *w = calloc(1, sizeof *w);
+  btw_wind *w = btw_calloc(ctx, 1, sizeof *w);
   if (!w) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   w->p = *p;
   w->deck_start_road = deck_start_road;
