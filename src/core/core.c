@@ -300,17 +300,39 @@ uint64_t btw_stream_seed(uint64_t master_seed, const char *stream_name) {
   return h;
 }
 
+/* GSL's MT19937 state (gsl/rng/mt.c): 624 words of 32 bits in unsigned
+ * longs, and the index of the next one; mti = 624 makes the first draw
+ * regenerate the whole state.  Checked against gsl_rng_size() at run time. */
+enum { MT_N = 624 };
+typedef struct {
+  unsigned long mt[MT_N];
+  int mti;
+} mt_state;
+
 gsl_rng *btw_rng_create_seeded(btw_ctx *ctx, uint64_t master_seed, const char *stream_name) {
   gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
   if (!r) {
     btw_fail(ctx, BTW_ENOMEM, "out of memory creating random stream '%s'", stream_name);
     return NULL;
   }
-  /* MT19937 in GSL takes a 32-bit seed; fold the 64-bit hash into it, and
-   * avoid 0, which GSL replaces by its default seed. */
-  uint64_t s = btw_stream_seed(master_seed, stream_name);
-  unsigned long s32 = (unsigned long)((s ^ (s >> 32)) & 0xffffffffUL);
-  gsl_rng_set(r, s32 ? s32 : 1);
+  if (gsl_rng_size(r) != sizeof(mt_state)) {
+    gsl_rng_free(r);
+    btw_fail(ctx, BTW_EINTERNAL, "random stream '%s': GSL's MT19937 state is not the expected one",
+             stream_name);
+    return NULL;
+  }
+  /* The whole state from a splitmix64 sequence started at the stream's
+   * 64-bit seed (core.h says why): its first output, the first two words,
+   * is a bijection of the seed, so distinct seeds give distinct states. */
+  uint64_t z = btw_stream_seed(master_seed, stream_name);
+  mt_state *st = gsl_rng_state(r);
+  for (int i = 0; i < MT_N; i += 2) {
+    uint64_t x = mix64(z);
+    z += 0x9e3779b97f4a7c15ULL;
+    st->mt[i] = (unsigned long)(x & 0xffffffffUL);
+    st->mt[i + 1] = (unsigned long)(x >> 32);
+  }
+  st->mti = MT_N;
   return r;
 }
 

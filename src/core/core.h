@@ -169,7 +169,21 @@ double btw_now_s(void);
 /* Every random input draws from its own stream, named after what it is for
  * ("traffic", "road/lane0", "tyre-s/veh17", …) and derived from the run's
  * seed by hashing, so changing one input never reshuffles another and one
- * seed reproduces a run exactly.  Streams are GSL's MT19937. */
+ * seed reproduces a run exactly.  Streams are GSL's MT19937.
+ *
+ * A stream's seed is 64 bits (btw_stream_seed).  gsl_rng_set() would keep
+ * only 32 of them (GSL's MT19937 takes a 32-bit seed, and the types with a
+ * wider seed also fold it), and among 10⁵ per-vehicle streams two 32-bit
+ * seeds coincide with probability ~70 % (birthday bound), giving two
+ * vehicles the same road of tyre randomness.  So the generator's 624-word
+ * state is filled from a splitmix64 sequence (Steele, Lea & Flood 2014)
+ * started at the 64-bit seed, through gsl_rng_state() — the way
+ * init_by_array seeds MT19937 from more than 32 bits, which GSL does not
+ * offer.  The first splitmix64 output is a bijection of the seed, so
+ * distinct 64-bit seeds give distinct states and sequences; 64-bit seeds of
+ * 10⁶ names collide with probability ~3e-8 (tests/test_core.c checks 10⁶
+ * names of the patterns in use).  MT19937 stays: its quality is known and
+ * its draws are what the rest of the code was validated with. */
 uint64_t btw_stream_seed(uint64_t master_seed, const char *stream_name);
 gsl_rng *btw_rng_create(btw_ctx *ctx, const char *stream_name);
 /* Same, with an explicit master seed instead of ctx->seed. */
