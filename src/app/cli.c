@@ -4,6 +4,7 @@
 #include <libgen.h>
 #include <math.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,11 +39,50 @@ static int usage_error(const btw_cli *cli, const char *fmt, const char *arg) {
   return BTW_EXIT_USAGE;
 }
 
+/* ---- testing aids: the allocator the program gives its contexts ---------
+ * BTW_ALLOC_FAIL_AT=N makes the N-th allocation through the context fail
+ * (once; the ones after it succeed), so a test can walk N = 1, 2, … over a
+ * command and see every failure end cleanly; BTW_ALLOC_COUNT=1 prints the
+ * number of allocations on stderr at exit ("btwsim: N allocations"), which
+ * tells that test how far to walk.  docs/testing.md describes both.  The
+ * count is the program's (Lua's lua.c keeps such state in the program
+ * too); frees are not counted.  Atomic: the solver may allocate on
+ * OpenMP threads. */
+static struct {
+  _Atomic unsigned long calls;
+  unsigned long fail_at; /* 0: never */
+  int setup;
+} alloc_probe;
+
+static void *probe_alloc(void *ud, void *ptr, size_t old_size, size_t new_size) {
+  (void)ud;
+  if (new_size > 0 && ++alloc_probe.calls == alloc_probe.fail_at) return NULL;
+  return btw_alloc_default(NULL, ptr, old_size, new_size);
+}
+
+static void print_alloc_count(void) {
+  fprintf(stderr, "btwsim: %lu allocations\n", (unsigned long)alloc_probe.calls);
+}
+
+static void setup_allocator(btw_ctx *ctx) {
+  if (!alloc_probe.setup) {
+    alloc_probe.setup = 1;
+    const char *at = getenv("BTW_ALLOC_FAIL_AT"), *count = getenv("BTW_ALLOC_COUNT");
+    char *end = NULL;
+    unsigned long n = at && *at ? strtoul(at, &end, 10) : 0;
+    alloc_probe.fail_at = at && *at && !*end ? n : 0;
+    if (count && *count && strcmp(count, "0")) atexit(print_alloc_count);
+  }
+  ctx->alloc = probe_alloc;
+  ctx->alloc_ud = &alloc_probe;
+}
+
 /* Options as getopt_long takes them: "--name VALUE", "--name=VALUE", "-o
  * VALUE", "-oVALUE"; "--" ends the options.  Unlike getopt_long, no
  * abbreviations ("--out" is not "--output"), so a new option can never make
  * an existing command line ambiguous. */
 int btw_cli_parse(btw_ctx *ctx, int argc, char **argv, btw_cli *cli, const btw_cli_opt *extra) {
+  setup_allocator(ctx);
   cli->input = cli->output = NULL;
   cli->have_seed = 0;
   cli->sets = btw_calloc(ctx, (size_t)argc + 1, sizeof *cli->sets);
@@ -50,7 +90,7 @@ int btw_cli_parse(btw_ctx *ctx, int argc, char **argv, btw_cli *cli, const btw_c
   cli->help = 0;
   cli->force = 0;
   ctx->stop = btw_app_stop_flag();
-  if (!cli->sets) return BTW_EXIT_FAILED;
+  if (!cli->sets) return btw_app_report(ctx, cli->command);
   int options_done = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];

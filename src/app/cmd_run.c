@@ -818,7 +818,7 @@ int btw_cmd_run(int argc, char **argv) {
   if (!rc) {
     dump = btw_config_dump(&ctx, j.cfg);
     btw_provenance prov = {.command = "run", .study_file = cli.input, .config_text = dump, .seed = ctx.seed};
-    rc = btw_outdir_open(&ctx, outdir, &prov, &j.od);
+    rc = dump ? btw_outdir_open(&ctx, outdir, &prov, &j.od) : ctx.status;
   }
   if (!rc) {
     rc = make_recorder(&j);

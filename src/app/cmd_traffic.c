@@ -296,13 +296,13 @@ int btw_cmd_traffic(int argc, char **argv) {
   job.tc.gui = gui;
   job.tc.use_traci = traci || gui;
   job.tc.verbose = ctx.verbosity >= BTW_VERBOSE;
-  if (collisions) job.tc.collision_output = btw_strdup(&ctx, collisions);
+  if (collisions && !(job.tc.collision_output = btw_strdup(&ctx, collisions)) && !rc) rc = ctx.status;
   if (!rc && !(outdir = btw_app_output_dir(&ctx, &cli))) rc = ctx.status;
   if (!rc) {
     dump = btw_config_dump(&ctx, job.cfg);
     btw_provenance prov = {.command = fundamental ? "traffic --fundamental" : "traffic",
                            .study_file = cli.input, .config_text = dump, .seed = ctx.seed};
-    rc = btw_outdir_open(&ctx, outdir, &prov, &job.od);
+    rc = dump ? btw_outdir_open(&ctx, outdir, &prov, &job.od) : ctx.status;
   }
   if (!rc) {
     rc = fundamental ? run_fundamental(&job) : run_single(&job);

@@ -17,6 +17,13 @@
  *    reported with the file's name (btw_outdir_check), instead of killing
  *    the process and leaving no FAILED.
  *
+ * Other process-wide state the library leaves to the program:
+ *  - GSL's error handler is switched off: GSL's default one aborts the
+ *    process; off, a GSL function returns its error code, which the library
+ *    turns into a btwsim error (a message and an exit status).
+ *  - SUMO_HOME (SUMO finds its schemas there) is set to Debian's
+ *    BTW_SUMO_HOME_DEFAULT when unset, before any command runs.
+ *
  * OpenBLAS threads: Debian's OpenBLAS (pthreads build) starts its thread
  * pool in its library constructor, before main() runs, with one thread per
  * core unless OPENBLAS_NUM_THREADS (or GOTO_/OMP_NUM_THREADS) says
@@ -48,7 +55,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <gsl/gsl_errno.h>
+
 #include "app.h"
+#include "sumo_api.h"
 
 static volatile sig_atomic_t stop_signal;
 
@@ -150,6 +160,11 @@ __attribute__((section(".preinit_array"), used)) static void (*const preinit)(in
     single_blas_thread;
 
 int main(int argc, char **argv) {
+  gsl_set_error_handler_off();
+  if (!getenv("SUMO_HOME") && setenv("SUMO_HOME", BTW_SUMO_HOME_DEFAULT, 0) != 0) {
+    fprintf(stderr, "btwsim: error: cannot set SUMO_HOME: %s\n", strerror(errno));
+    return BTW_EXIT_FAILED;
+  }
   int polls = 0;
   for (size_t i = 0; argc >= 2 && i < sizeof commands / sizeof *commands; i++)
     polls |= !strcmp(argv[1], commands[i].name) && commands[i].polls;

@@ -443,13 +443,19 @@ int btw_bridge_from_config(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_no
   if (!b) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   int rc = resolve_file(ctx, cfg, node, &fcfg, &fnode, &b->description_file);
   if (rc) goto done;
-  if (!b->description_file) b->description_file = btw_strdup(ctx, btw_config_file(cfg));
+  if (!b->description_file && !(b->description_file = btw_strdup(ctx, btw_config_file(cfg)))) {
+    rc = BTW_ENOMEM;
+    goto done;
+  }
   int n_inline = 0;
   for (int i = 0; i < 4; i++) n_inline += btw_cfg_child(node, sources[i]) != NULL;
   const char *name = NULL;
   btw_cfg_string(ctx, cfg, node, "name", NULL, &name);
   if (!name && fnode) btw_cfg_string(ctx, fcfg, fnode, "name", NULL, &name);
-  b->name = btw_strdup(ctx, name ? name : "bridge");
+  if (!(b->name = btw_strdup(ctx, name ? name : "bridge"))) {
+    rc = BTW_ENOMEM;
+    goto done;
+  }
   src s[4];
   int which = -1, count = 0;
   char names[128] = "";

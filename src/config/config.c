@@ -590,6 +590,7 @@ static int read_vtype(btw_ctx *ctx, const char *path, xmlNode *n, btw_vtype *vt)
   vt->line = (int)n->line;
   vt->vclass = prop_dup(ctx, n, "vClass", "");
   vt->car_follow = prop_dup(ctx, n, "carFollowModel", "");
+  if (!vt->id || !vt->file || !vt->vclass || !vt->car_follow) return BTW_ENOMEM;
   int rc = prop_double(ctx, path, n, vt->id, "length", 5.0, &vt->length_m);
   if (!rc) rc = prop_double(ctx, path, n, vt->id, "maxSpeed", 55.55, &vt->max_speed);
   if (!rc) rc = prop_double(ctx, path, n, vt->id, "minGap", 2.5, &vt->min_gap_m);
@@ -626,6 +627,7 @@ static int read_vtype(btw_ctx *ctx, const char *path, xmlNode *n, btw_vtype *vt)
     p->line = (int)c->line;
     xmlFree(k);
     xmlFree(v);
+    if (!p->key || !p->value) return BTW_ENOMEM;
   }
   return 0;
 }

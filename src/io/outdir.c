@@ -348,13 +348,13 @@ static int start_folder(btw_ctx *ctx, btw_outdir *od) {
     if (od->failed_fd < 0 || write(od->failed_fd, text, (size_t)n) != n)
       rc = btw_fail(ctx, BTW_EIO, "cannot write '%s': %s", fpath, strerror(errno));
   }
-  if (rc && mpath && fpath) {
+  if (rc) { /* the folder goes: without FAILED it could not say why it is partial */
     if (od->failed_fd >= 0) close(od->failed_fd);
     od->failed_fd = -1;
     if (od->manifest) fclose(od->manifest);
     od->manifest = NULL;
-    unlink(fpath);
-    unlink(mpath);
+    if (fpath) unlink(fpath);
+    if (mpath) unlink(mpath);
     rmdir(od->partial_path);
   }
   btw_free(mpath);
@@ -421,11 +421,11 @@ static FILE *open_file(btw_ctx *ctx, btw_outdir *od, const char *name, int heade
   }
   char *path = btw_outdir_path_of(ctx, od, name);
   if (!path) return NULL;
-  FILE *f = fopen(path, "w");
-  char *copy = f ? btw_strdup(ctx, name) : NULL;
-  if (!f || !copy) {
-    btw_fail(ctx, BTW_EIO, "cannot write '%s': %s", path, strerror(errno));
-    if (f) fclose(f);
+  char *copy = btw_strdup(ctx, name);
+  FILE *f = copy ? fopen(path, "w") : NULL;
+  if (!f) {
+    if (copy) btw_fail(ctx, BTW_EIO, "cannot write '%s': %s", path, strerror(errno));
+    btw_free(copy);
     btw_free(path);
     return NULL;
   }

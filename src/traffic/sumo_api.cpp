@@ -770,8 +770,6 @@ void btw_sumo_state_free(btw_sumo_state *st) {
 
 int btw_sumo_open(btw_ctx *ctx, const btw_sumo_options *opt, btw_sumo **out) {
   *out = nullptr;
-  // SUMO needs SUMO_HOME for its schemas; Debian's package puts them here.
-  if (!std::getenv("SUMO_HOME")) setenv("SUMO_HOME", BTW_SUMO_HOME_DEFAULT, 0);
   btw_sumo *s = opt->use_traci ? btw_backend_traci::create() : btw_backend_libsumo::create();
   std::string why;
   try {

@@ -106,7 +106,9 @@ int btw_sumo_poll(btw_ctx *ctx, btw_sumo *s, btw_sumo_state *st);
 /* Vehicles inserted by SUMO flows that departed in the last step. */
 size_t btw_sumo_departed(const btw_sumo *s, const int **slots);
 
-/* Where Debian's package puts SUMO's data; set as SUMO_HOME when unset. */
+/* Where Debian's package puts SUMO's data.  SUMO reads SUMO_HOME (for its
+ * schemas); the library never sets it (the environment is the program's):
+ * btwsim's main() sets it to this when unset, a library user should too. */
 #define BTW_SUMO_HOME_DEFAULT "/usr/share/sumo"
 
 #ifdef __cplusplus

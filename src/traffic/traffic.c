@@ -72,7 +72,11 @@ static int split_words(btw_ctx *ctx, const char *s, char ***out, size_t *n) {
       }
       *out = g;
     }
-    (*out)[(*n)++] = btw_strdup(ctx, w);
+    if (!((*out)[*n] = btw_strdup(ctx, w))) {
+      btw_free(copy);
+      return ctx->status; /* the words so far are the caller's to free */
+    }
+    (*n)++;
   }
   btw_free(copy);
   return 0;
@@ -158,10 +162,10 @@ int btw_traffic_config_read(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_n
     static const char *const ids[] = {"heavy_truck", "light_truck", "sedan"};
     static const double shares[] = {0.2, 0.2, 0.6};
     for (size_t i = 0; i < 3; i++) {
-      tc->class_vtype[i] = btw_strdup(ctx, ids[i]);
+      if (!(tc->class_vtype[i] = btw_strdup(ctx, ids[i]))) return ctx->status;
       tc->class_share[i] = shares[i];
+      tc->n_classes = i + 1;
     }
-    tc->n_classes = 3;
     return 0;
   }
   double total = 0;
@@ -177,6 +181,7 @@ int btw_traffic_config_read(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_n
     tc->class_where[tc->n_classes] =
         btw_strdup_printf(ctx, "%s:%d: <class>", btw_config_file(cfg), btw_cfg_line(c));
     tc->class_share[tc->n_classes++] = share;
+    if (!tc->class_vtype[tc->n_classes - 1] || !tc->class_where[tc->n_classes - 1]) return ctx->status;
     total += share;
   }
   if (!(total > 0)) return btw_cfg_fail(ctx, cfg, mix, "the class shares sum to 0");
