@@ -169,7 +169,7 @@ int btw_gen_girder_(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_node *nod
   double x0 = 0;
   size_t q = 0;
   deck[q++] = btw_fe_node(ctx, fe, 0, 0, 0);
-  btw_fe_fix(ctx, fe, deck[0], BTW_UX | BTW_UY | BTW_UZ | BTW_RX);
+  rc = deck[0] < 0 ? (int)deck[0] : btw_fe_fix(ctx, fe, deck[0], BTW_UX | BTW_UY | BTW_UZ | BTW_RX);
   for (size_t i = 0; i < ns && !rc; i++) {
     for (long e = 1; e <= per && !rc; e++) {
       long nd = btw_fe_node(ctx, fe, x0 + spans[i] * (double)e / (double)per, 0, 0);
