@@ -101,7 +101,7 @@ typedef struct {
 static char *xstrdup(btw_ctx *ctx, const char *s) { return btw_strdup_printf(ctx, "%s", s); }
 
 static int push(btw_ctx *ctx, void **arr, size_t *n, size_t size) {
-  void *grown = realloc(*arr, (*n + 1) * size);
+  void *grown = btw_realloc(NULL, *arr, (*n + 1) * size);
   if (!grown) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   memset((char *)grown + *n * size, 0, size);
   *arr = grown;
@@ -122,7 +122,7 @@ static void sleep_poll(void) {
 
 /* An absolute path for `p` (its folder must exist; the last part need not). */
 static char *absolute(btw_ctx *ctx, const char *p) {
-  char *copy = strdup(p), buf[PATH_MAX];
+  char *copy = btw_strdup(NULL, p), buf[PATH_MAX];
   if (!copy) return NULL;
   size_t len = strlen(copy);
   while (len > 1 && copy[len - 1] == '/') copy[--len] = '\0';
@@ -135,7 +135,7 @@ static char *absolute(btw_ctx *ctx, const char *p) {
     if (realpath(slash ? copy : ".", buf))
       res = !strcmp(base, ".") ? xstrdup(ctx, buf) : btw_strdup_printf(ctx, "%s/%s", buf, base);
   }
-  free(copy);
+  btw_free(copy);
   return res;
 }
 
@@ -155,10 +155,10 @@ static int read_values(sweep *sw, const btw_cfg_node *pn, sw_param *p, int zippe
     if (!copy) return BTW_ENOMEM;
     for (char *t = strtok_r(copy, " \t\r\n", &save); t; t = strtok_r(NULL, " \t\r\n", &save))
       if (push(ctx, (void **)&p->values, &p->n, sizeof *p->values) || !(p->values[p->n - 1] = xstrdup(ctx, t))) {
-        free(copy);
+        btw_free(copy);
         return BTW_ENOMEM;
       }
-    free(copy);
+    btw_free(copy);
   }
   for (; vn; vn = btw_cfg_next(vn, "value")) {
     const char *text = "";
@@ -218,7 +218,7 @@ static int read_sweep(sweep *sw) {
   char *study = NULL;
   if ((rc = btw_cfg_file(ctx, sw->cfg, root, "study", &study))) return rc;
   sw->study = absolute(ctx, study);
-  free(study);
+  btw_free(study);
   if (!sw->study) return ctx->status ? ctx->status : BTW_ENOMEM;
   btw_cfg_string(ctx, sw->cfg, root, "name", "", &sw->name);
   btw_cfg_string(ctx, sw->cfg, root, "description", "", &sw->description);
@@ -248,12 +248,12 @@ static int read_sweep(sweep *sw) {
         if (!copy) return BTW_ENOMEM;
         for (char *t = strtok_r(copy, " \t\r\n", &save); t; t = strtok_r(NULL, " \t\r\n", &save)) {
           if (push(ctx, (void **)&sw->seeds, &sw->n_seeds, sizeof *sw->seeds)) {
-            free(copy);
+            btw_free(copy);
             return BTW_ENOMEM;
           }
           sw->seeds[sw->n_seeds - 1] = strtoull(t, NULL, 10);
         }
-        free(copy);
+        btw_free(copy);
         if (!sw->n_seeds) return btw_cfg_fail(ctx, sw->cfg, n, "values='' lists no seed: the grid is empty (no case to run)");
       } else {
         for (long k = 0; k < count; k++) {
@@ -289,8 +289,8 @@ static int read_sweep(sweep *sw) {
       }
     }
   if (cli->have_seed) { /* --seed N: that seed only */
-    free(sw->seeds);
-    if (!(sw->seeds = malloc(sizeof *sw->seeds))) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
+    btw_free(sw->seeds);
+    if (!(sw->seeds = btw_malloc(NULL, sizeof *sw->seeds))) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
     sw->seeds[0] = cli->seed;
     sw->n_seeds = 1;
     sw->have_seeds = 1;
@@ -302,7 +302,7 @@ static int read_sweep(sweep *sw) {
     rc = btw_cfg_long(ctx, base, btw_config_root(base), "seed", 1, 0, __LONG_MAX__, &seed);
     btw_config_destroy(base);
     if (rc) return rc;
-    if (!(sw->seeds = malloc(sizeof *sw->seeds))) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
+    if (!(sw->seeds = btw_malloc(NULL, sizeof *sw->seeds))) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
     sw->seeds[0] = (uint64_t)seed;
     sw->n_seeds = 1;
   }
@@ -345,11 +345,11 @@ static int expand(sweep *sw) {
     n *= sw->axes[a].n_values;
   }
   if (!n) return btw_fail(ctx, BTW_EINVAL, "%s: the grid is empty (no case to run)", btw_config_file(sw->cfg));
-  if (!(sw->cases = calloc(n, sizeof *sw->cases))) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
+  if (!(sw->cases = btw_calloc(NULL, n, sizeof *sw->cases))) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   sw->n_cases = n;
   for (size_t i = 0; i < n; i++) {
     sw_case *c = &sw->cases[i];
-    if (!(c->pick = calloc(sw->n_axes + 1, sizeof *c->pick))) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
+    if (!(c->pick = btw_calloc(NULL, sw->n_axes + 1, sizeof *c->pick))) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
     size_t r = i;
     c->seed = sw->seeds[r % sw->n_seeds];
     r /= sw->n_seeds;
@@ -375,7 +375,7 @@ static int check_case(sweep *sw, sw_case *c) {
   size_t n_var = 0;
   for (size_t a = 0; a < sw->n_axes; a++) n_var += sw->axes[a].n_params;
   size_t n_sets = sw->n_fixed + n_var;
-  char **sets = calloc(n_sets + 2, sizeof *sets);
+  char **sets = btw_calloc(NULL, n_sets + 2, sizeof *sets);
   if (!sets) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   size_t k = 0;
   int rc = 0;
@@ -395,7 +395,7 @@ static int check_case(sweep *sw, sw_case *c) {
     if (rc) btw_fail_prefix(ctx, "%s: case %s: ", btw_config_file(sw->cfg), c->id);
   }
   if (!rc) {
-    char *dump = btw_config_dump(cfg);
+    char *dump = btw_config_dump(ctx, cfg);
     if (!dump) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
     else {
       uint64_t h = 14695981039346656037ULL;
@@ -404,13 +404,13 @@ static int check_case(sweep *sw, sw_case *c) {
       h = fnv1a(h, sw->study, strlen(sw->study) + 1);
       h = fnv1a(h, dump, strlen(dump) + 1);
       snprintf(c->key, sizeof c->key, "%016llx", (unsigned long long)h);
-      free(dump);
+      btw_free(dump);
     }
   }
   btw_config_destroy(cfg);
   /* btwsim run STUDY -o DIR/cases/ID --seed N [--set S]... [--force] [--quiet|--verbose] */
   size_t argc = 7 + 2 * n_sets + 2;
-  if (!rc && !(c->argv = calloc(argc + 1, sizeof *c->argv))) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
+  if (!rc && !(c->argv = btw_calloc(NULL, argc + 1, sizeof *c->argv))) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
   if (!rc) {
     size_t j = 0;
     c->argv[j++] = xstrdup(ctx, "btwsim");
@@ -429,8 +429,8 @@ static int check_case(sweep *sw, sw_case *c) {
     for (size_t i = 0; i < j; i++)
       if (!c->argv[i]) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
   }
-  for (size_t i = 0; i <= k; i++) free(sets[i]);
-  free(sets);
+  for (size_t i = 0; i <= k; i++) btw_free(sets[i]);
+  btw_free(sets);
   return rc;
 }
 
@@ -505,10 +505,10 @@ static int prepare_folder(sweep *sw, int resume) {
     if (!t) rc = BTW_ENOMEM;
     else if (unlink(t) != 0 && errno != ENOENT)
       rc = btw_fail(ctx, BTW_EINVAL, "output folder '%s' cannot be written: removing %s: %s", shown, t, strerror(errno));
-    free(t);
+    btw_free(t);
   }
-  free(cases);
-  free(marker);
+  btw_free(cases);
+  btw_free(marker);
   return rc;
 }
 
@@ -528,8 +528,8 @@ static int case_is_done(sweep *sw, sw_case *c) {
     done = complete && complete->t == SJ_BOOL && !strcmp(complete->s, "true");
     sj_free(s);
   }
-  free(key_path);
-  free(sum_path);
+  btw_free(key_path);
+  btw_free(sum_path);
   return done;
 }
 
@@ -544,14 +544,14 @@ static void write_key(sweep *sw, const sw_case *c) {
       unlink(tmp);
     }
   }
-  free(path);
-  free(tmp);
+  btw_free(path);
+  btw_free(tmp);
 }
 
 static void remove_key(sweep *sw, const sw_case *c) {
   char *path = case_path(sw, c, ".key");
   if (path) unlink(path);
-  free(path);
+  btw_free(path);
 }
 
 /* ---- phase 3: running cases ----------------------------------------------- */
@@ -632,7 +632,7 @@ static void case_ended(runner *r, int index, int code, double wall) {
   if (code == 0) {
     char *sum = case_path(sw, c, "/summary.json");
     c->summary = sum ? sj_parse_file(sum) : NULL;
-    free(sum);
+    btw_free(sum);
     const sj_val *complete = sj_get(c->summary, "complete");
     if (complete && complete->t == SJ_BOOL && !strcmp(complete->s, "true")) write_key(sw, c);
     else {
@@ -651,7 +651,7 @@ static void case_ended(runner *r, int index, int code, double wall) {
   else snprintf(what, sizeof what, "failed (exit %d, see %s)", code, log ? log : "its log");
   btw_info(sw->ctx, "sweep: [%zu/%zu] %s %s, %.1f s, %s elapsed, ETA %s", r->n_resumed + r->n_done, sw->n_cases, c->id,
            what, wall, e, r->n_done == r->n_todo ? "0:00" : eta);
-  free(log);
+  btw_free(log);
 }
 
 static int start_local(runner *r, slot *sl, int index) {
@@ -662,7 +662,7 @@ static int start_local(runner *r, slot *sl, int index) {
   sl->pid = log ? spawn_case(c->argv, log) : -1;
   sl->index = index;
   sl->t0 = btw_now_s();
-  free(log);
+  btw_free(log);
   if (sl->pid < 0) {
     sl->pid = 0;
     c->error = btw_strdup_printf(sw->ctx, "could not start /proc/self/exe: %s", strerror(errno));
@@ -677,14 +677,14 @@ static char *pack_case(const sweep *sw, const sw_case *c, int *len) {
   char *log = case_path(sw, c, ".log");
   size_t n = log ? strlen(log) + 1 : 0;
   for (char **a = c->argv; *a; a++) n += strlen(*a) + 1;
-  char *buf = log ? malloc(n) : NULL;
+  char *buf = log ? btw_malloc(NULL, n) : NULL;
   if (buf) {
     size_t k = 0;
     memcpy(buf, log, strlen(log) + 1), k += strlen(log) + 1;
     for (char **a = c->argv; *a; a++) memcpy(buf + k, *a, strlen(*a) + 1), k += strlen(*a) + 1;
     *len = (int)n;
   }
-  free(log);
+  btw_free(log);
   return buf;
 }
 
@@ -693,7 +693,7 @@ static char *pack_case(const sweep *sw, const sw_case *c, int *len) {
  * every running case has). */
 static void coordinate(runner *r, int jobs, int size) {
   sweep *sw = r->sw;
-  slot *slots = calloc((size_t)jobs, sizeof *slots);
+  slot *slots = btw_calloc(NULL, (size_t)jobs, sizeof *slots);
   int workers_active = size - 1, outstanding = 0, stop_sig = 0;
   if (!slots) return;
   for (;;) {
@@ -726,7 +726,7 @@ static void coordinate(runner *r, int jobs, int size) {
           int head[2] = {index, len};
           MPI_Send(head, 2, MPI_INT, st.MPI_SOURCE, TAG_ASSIGN, MPI_COMM_WORLD);
           MPI_Send(buf ? buf : "", buf ? len : 1, MPI_CHAR, st.MPI_SOURCE, TAG_ASSIGN, MPI_COMM_WORLD);
-          free(buf);
+          btw_free(buf);
           outstanding++;
         } else {
           int dummy2 = 0;
@@ -752,13 +752,13 @@ static void coordinate(runner *r, int jobs, int size) {
     if (!busy && !outstanding && !workers_active && (r->stopping || r->next == r->n_todo)) break;
     if (!progressed) sleep_poll();
   }
-  free(slots);
+  btw_free(slots);
 }
 
 /* Another rank: ask rank 0 for a case whenever a slot is free, run it,
  * report its exit status; until rank 0 says stop and our cases have ended. */
 static void work(btw_ctx *ctx, int jobs) {
-  slot *slots = calloc((size_t)jobs, sizeof *slots);
+  slot *slots = btw_calloc(NULL, (size_t)jobs, sizeof *slots);
   int asked = 0, stopped = 0, stopping = 0;
   if (!slots) MPI_Abort(MPI_COMM_WORLD, 1);
   for (;;) {
@@ -783,22 +783,22 @@ static void work(btw_ctx *ctx, int jobs) {
     } else if (flag && st.MPI_TAG == TAG_ASSIGN) {
       int head[2];
       MPI_Recv(head, 2, MPI_INT, 0, TAG_ASSIGN, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      char *buf = malloc((size_t)head[1] + 1);
+      char *buf = btw_malloc(NULL, (size_t)head[1] + 1);
       if (!buf) MPI_Abort(MPI_COMM_WORLD, 1);
       MPI_Recv(buf, head[1], MPI_CHAR, 0, TAG_ASSIGN, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       asked = 0, progressed = 1;
       /* unpack LOG\0ARGV... */
       size_t n = 0;
       for (int k = 0; k < head[1]; k++) n += buf[k] == '\0';
-      char **argv = calloc(n + 1, sizeof *argv);
+      char **argv = btw_calloc(NULL, n + 1, sizeof *argv);
       size_t a = 0;
       for (int k = 0; argv && k < head[1]; k += (int)strlen(buf + k) + 1) argv[a++] = buf + k;
       int s = 0;
       while (s < jobs && slots[s].pid > 0) s++;
       pid_t pid = -1;
       if (argv && a >= 2 && s < jobs && !stopping) pid = spawn_case(argv + 1, argv[0]);
-      free(argv);
-      free(buf);
+      btw_free(argv);
+      btw_free(buf);
       if (pid > 0) {
         slots[s] = (slot){.pid = pid, .index = head[0], .t0 = btw_now_s()};
       } else {
@@ -817,7 +817,7 @@ static void work(btw_ctx *ctx, int jobs) {
     if (stopped && !busy) break;
     if (!progressed) sleep_poll();
   }
-  free(slots);
+  btw_free(slots);
 }
 
 /* A blocking receive that sleeps instead of spinning. */
@@ -841,8 +841,8 @@ static int list_add(btw_ctx *ctx, name_list *l, const char *name) {
 }
 
 static void list_free(name_list *l) {
-  for (size_t i = 0; i < l->n; i++) free(l->names[i]);
-  free(l->names);
+  for (size_t i = 0; i < l->n; i++) btw_free(l->names[i]);
+  btw_free(l->names);
 }
 
 static void csv_cell(FILE *f, const char *s) {
@@ -1039,8 +1039,8 @@ static int write_table(sweep *sw, const char *name, int json, const name_list *p
     if (!rc && rename(tmp, path) != 0) rc = btw_fail(ctx, BTW_EIO, "renaming '%s' failed: %s", tmp, strerror(errno));
     if (rc) unlink(tmp);
   }
-  free(path);
-  free(tmp);
+  btw_free(path);
+  btw_free(tmp);
   return rc;
 }
 
@@ -1066,25 +1066,25 @@ static void sweep_free(sweep *sw) {
   for (size_t a = 0; a < sw->n_axes; a++) {
     for (size_t p = 0; p < sw->axes[a].n_params; p++) {
       sw_param *pa = &sw->axes[a].params[p];
-      for (size_t v = 0; v < pa->n; v++) free(pa->values[v]);
-      free(pa->values);
-      free(pa->path);
+      for (size_t v = 0; v < pa->n; v++) btw_free(pa->values[v]);
+      btw_free(pa->values);
+      btw_free(pa->path);
     }
-    free(sw->axes[a].params);
+    btw_free(sw->axes[a].params);
   }
-  free(sw->axes);
-  for (size_t i = 0; i < sw->n_fixed; i++) free(sw->fixed[i]);
-  free(sw->fixed);
+  btw_free(sw->axes);
+  for (size_t i = 0; i < sw->n_fixed; i++) btw_free(sw->fixed[i]);
+  btw_free(sw->fixed);
   for (size_t i = 0; i < sw->n_cases; i++) {
     sw_case *c = &sw->cases[i];
-    free(c->id), free(c->pick), free(c->error);
-    for (char **a = c->argv; a && *a; a++) free(*a);
-    free(c->argv);
+    btw_free(c->id), btw_free(c->pick), btw_free(c->error);
+    for (char **a = c->argv; a && *a; a++) btw_free(*a);
+    btw_free(c->argv);
     sj_free(c->summary);
   }
-  free(sw->cases);
-  free(sw->seeds);
-  free(sw->file), free(sw->study), free(sw->dir);
+  btw_free(sw->cases);
+  btw_free(sw->seeds);
+  btw_free(sw->file), btw_free(sw->study), btw_free(sw->dir);
   btw_config_destroy(sw->cfg);
   if (sw->lock_fd >= 0) close(sw->lock_fd);
 }
@@ -1116,8 +1116,8 @@ static int prepare(sweep *sw, runner *r, int resume, int list) {
       else if (!(sw->dir = absolute(ctx, dir)))
         rc = btw_fail(ctx, BTW_EINVAL, "output folder '%s': cannot resolve its path", dir);
     }
-    free(dir);
-    free(parent);
+    btw_free(dir);
+    btw_free(parent);
   }
   for (size_t i = 0; !rc && i < sw->n_cases; i++) rc = check_case(sw, &sw->cases[i]);
   if (!rc && list) { /* --list: the cases, checked; nothing made */
@@ -1129,13 +1129,13 @@ static int prepare(sweep *sw, runner *r, int resume, int list) {
     return 0;
   }
   if (!rc) rc = prepare_folder(sw, resume);
-  if (!rc && !(r->todo = calloc(sw->n_cases + 1, sizeof *r->todo))) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
+  if (!rc && !(r->todo = btw_calloc(NULL, sw->n_cases + 1, sizeof *r->todo))) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
   for (size_t i = 0; !rc && i < sw->n_cases; i++) {
     sw_case *c = &sw->cases[i];
     if (case_is_done(sw, c)) {
       char *sum = case_path(sw, c, "/summary.json");
       c->summary = sum ? sj_parse_file(sum) : NULL;
-      free(sum);
+      btw_free(sum);
       c->status = ST_RESUMED;
       r->n_resumed++;
     } else {
@@ -1236,7 +1236,7 @@ int btw_cmd_sweep(int argc, char **argv) {
     }
     code = btw_app_report(&ctx, "sweep");
     for (int k = 1; k < size; k++) MPI_Send(&code, 1, MPI_INT, k, TAG_FINAL, MPI_COMM_WORLD);
-    free(r.todo);
+    btw_free(r.todo);
     sweep_free(&sw);
   }
   if (use_mpi) MPI_Finalize();

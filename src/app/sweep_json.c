@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core.h"
+
 typedef struct {
   const char *p;
   int depth;
@@ -53,7 +55,7 @@ static int parse_string(parser *ps, char **out) {
   const char *p = ps->p + 1;
   size_t cap = 0;
   for (const char *q = p; *q && *q != '"'; q++) cap += (*q == '\\' && q[1]) ? (q++, 2) : 1;
-  char *s = malloc(cap * 2 + 8); /* \uXXXX (6 bytes) -> at most 4 bytes */
+  char *s = btw_malloc(NULL, cap * 2 + 8); /* \uXXXX (6 bytes) -> at most 4 bytes */
   if (!s) return -1;
   size_t len = 0;
   while (*p != '"') {
@@ -94,7 +96,7 @@ static int parse_string(parser *ps, char **out) {
   *out = s;
   return 0;
 bad:
-  free(s);
+  btw_free(s);
   return -1;
 }
 
@@ -112,11 +114,11 @@ static int parse_container(parser *ps, sj_val *v, int obj) {
   for (;;) {
     if (v->n == cap) {
       cap = cap ? 2 * cap : 8;
-      sj_val *items = realloc(v->items, cap * sizeof *items);
+      sj_val *items = btw_realloc(NULL, v->items, cap * sizeof *items);
       if (!items) return -1;
       v->items = items;
       if (obj) {
-        char **keys = realloc(v->keys, cap * sizeof *keys);
+        char **keys = btw_realloc(NULL, v->keys, cap * sizeof *keys);
         if (!keys) return -1;
         v->keys = keys;
       }
@@ -126,7 +128,7 @@ static int parse_container(parser *ps, sj_val *v, int obj) {
       if (*ps->p != '"' || parse_string(ps, &v->keys[v->n])) return -1;
       skip_ws(ps);
       if (*ps->p != ':') {
-        free(v->keys[v->n]);
+        btw_free(v->keys[v->n]);
         return -1;
       }
       ps->p++;
@@ -162,7 +164,7 @@ static int parse_value(parser *ps, sj_val *v) {
     ps->p += 4;
   } else if (!strncmp(p, "true", 4) || !strncmp(p, "false", 5)) {
     v->t = SJ_BOOL;
-    v->s = strdup(*p == 't' ? "true" : "false");
+    v->s = btw_strdup(NULL, *p == 't' ? "true" : "false");
     ps->p += *p == 't' ? 4 : 5;
     rc = v->s ? 0 : -1;
   } else if (*p == '-' || (*p >= '0' && *p <= '9')) {
@@ -171,7 +173,7 @@ static int parse_value(parser *ps, sj_val *v) {
     if (!(*q >= '0' && *q <= '9')) return -1;
     while ((*q >= '0' && *q <= '9') || *q == '.' || *q == 'e' || *q == 'E' || *q == '+' || *q == '-') q++;
     v->t = SJ_NUM;
-    v->s = strndup(p, (size_t)(q - p));
+    v->s = btw_strndup(NULL, p, (size_t)(q - p));
     ps->p = q;
     rc = v->s ? 0 : -1;
   } else rc = -1;
@@ -180,23 +182,23 @@ static int parse_value(parser *ps, sj_val *v) {
 }
 
 static void free_inner(sj_val *v) {
-  free(v->s);
+  btw_free(v->s);
   for (size_t i = 0; i < v->n; i++) {
-    if (v->keys) free(v->keys[i]);
+    if (v->keys) btw_free(v->keys[i]);
     free_inner(&v->items[i]);
   }
-  free(v->keys);
-  free(v->items);
+  btw_free(v->keys);
+  btw_free(v->items);
 }
 
 void sj_free(sj_val *v) {
   if (!v) return;
   free_inner(v);
-  free(v);
+  btw_free(v);
 }
 
 sj_val *sj_parse(const char *text) {
-  sj_val *v = calloc(1, sizeof *v);
+  sj_val *v = btw_calloc(NULL, 1, sizeof *v);
   if (!v) return NULL;
   parser ps = {.p = text};
   int rc = parse_value(&ps, v);
@@ -212,24 +214,24 @@ sj_val *sj_parse_file(const char *path) {
   FILE *f = fopen(path, "rb");
   if (!f) return NULL;
   size_t cap = 1 << 16, len = 0;
-  char *buf = malloc(cap);
+  char *buf = btw_malloc(NULL, cap);
   for (size_t got; buf && (got = fread(buf + len, 1, cap - len - 1, f)) > 0;) {
     len += got;
     if (len + 1 == cap) {
-      char *grown = cap < ((size_t)1 << 30) ? realloc(buf, cap *= 2) : NULL;
-      if (!grown) free(buf);
+      char *grown = cap < ((size_t)1 << 30) ? btw_realloc(NULL, buf, cap *= 2) : NULL;
+      if (!grown) btw_free(buf);
       buf = grown;
     }
   }
   int err = ferror(f);
   fclose(f);
   if (!buf || err) {
-    free(buf);
+    btw_free(buf);
     return NULL;
   }
   buf[len] = '\0';
   sj_val *v = strlen(buf) == len ? sj_parse(buf) : NULL;
-  free(buf);
+  btw_free(buf);
   return v;
 }
 
