@@ -44,14 +44,17 @@ def label_of(run_dir):
         return os.path.basename(run_dir.rstrip("/"))
 
 
-def plot_bridge(runs, point, out):
-    fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
+def plot_bridge(runs, point, out, full=False, data=None):
+    """full: also the lateral acceleration and the torsion (five panels);
+    data: the bridge.csv arrays of `runs` when the caller has read them."""
+    rows = 5 if full else 3
+    fig, axes = plt.subplots(rows, 1, figsize=(10, 8 if rows == 3 else 11), sharex=True)
     labels = [label_of(d) for d in runs]
     if len(set(labels)) < len(labels):  # the same study: tell the runs by their folders
         labels = [os.path.basename(d.rstrip("/")) for d in runs]
     where = point
     for k, d in enumerate(runs):
-        b = btwcsv.read(os.path.join(d, "bridge.csv"))
+        b = data[k] if data is not None else btwcsv.read(os.path.join(d, "bridge.csv"))
         names = b.dtype.names
         p = point or next(n[:-4] for n in names if n.endswith("_w_m"))
         if f"{p}_w_m" not in names:
@@ -62,10 +65,16 @@ def plot_bridge(runs, point, out):
         axes[0].plot(t, 100 * b[f"{p}_w_m"], **style)
         axes[1].plot(t, 100 * b[f"{p}_v_m"], **style)
         axes[2].plot(t, b[f"{p}_aw_ms2"], **style)
+        if full:
+            axes[3].plot(t, b[f"{p}_av_ms2"], **style)
+            axes[4].plot(t, 1000 * b[f"{p}_theta_rad"], **style)
     axes[0].set_ylabel("vertical displacement [cm]")
     axes[1].set_ylabel("lateral displacement [cm]")
     axes[2].set_ylabel("vertical acceleration [m/s²]")
-    axes[2].set_xlabel("t from the start of the dynamics [s]")
+    if full:
+        axes[3].set_ylabel("lateral acceleration [m/s²]")
+        axes[4].set_ylabel("torsion [mrad]")
+    axes[-1].set_xlabel("t from the start of the dynamics [s]")
     axes[0].set_title(f"deck at output point '{where}' (bridge.csv)")
     if len(runs) > 1:
         axes[0].legend(loc="upper right", fontsize=8)
@@ -74,8 +83,10 @@ def plot_bridge(runs, point, out):
     return out
 
 
-def plot_comfort(run_dir, out):
-    c = btwcsv.read(os.path.join(run_dir, "crossings.csv"))
+def plot_comfort(run_dir, out, c=None):
+    """c: the crossings.csv array when the caller has read it."""
+    if c is None:
+        c = btwcsv.read(os.path.join(run_dir, "crossings.csv"))
     c = c[c["complete"] == 1]
     if c.size == 0:
         sys.exit(f"plot_run.py: {run_dir}/crossings.csv has no complete crossing")

@@ -93,5 +93,6 @@ int btw_cmd_comfort(int argc, char **argv);
 int btw_cmd_run(int argc, char **argv);
 int btw_cmd_wind(int argc, char **argv);
 int btw_cmd_sweep(int argc, char **argv);
+int btw_cmd_report(int argc, char **argv);
 
 #endif /* BTW_APP_H */

@@ -97,6 +97,7 @@ static const command commands[] = {
     {"comfort", btw_cmd_comfort, 1, "ISO 2631-1 evaluation of a measured or simulated record"},
     {"wind", btw_cmd_wind, 0, "generate the turbulent wind field alone: histories, variances, modal forces"},
     {"sweep", btw_cmd_sweep, 1, "many runs of one study (a grid of values and seeds) on processes or MPI, one table"},
+    {"report", btw_cmd_report, 0, "the HTML/Markdown report of a run or sweep output folder"},
 };
 
 static void usage(FILE *f) {

@@ -1,0 +1,924 @@
+#!/usr/bin/python3
+"""report.py — the page `btwsim report` writes (docs/report.md).
+
+    /usr/bin/python3 tools/report.py --kind run|sweep --out STAGE [--final OUT]
+                     [--state complete|partial|running] [--reason TEXT]
+                     [--btwsim VERSION] DIR
+
+Reads a `btwsim run` or `btwsim sweep` output folder DIR and writes into the
+folder STAGE (which must exist and be empty):
+  report.html  one self-contained page: every figure embedded as a data: URI,
+               so the one file can be mailed; a tiny script checks on load that
+               every image decoded and writes the result into the page
+               (#btw-image-check: "image check: ok, all N images loaded");
+  report.md    the same content in Markdown, its figures the PNGs beside it;
+  *.png        the figures (matplotlib, tools/plot_run.py, plot_spacetime.py).
+--final is where STAGE's files will end up (for the relative links of a
+sweep's cases); --state other than complete puts INCOMPLETE on the page.
+
+btwsim report checks the folder first (a complete btwsim output of run or
+sweep) and calls this tool; run by hand it trusts --kind.  Exit status: 0,
+2 with one line "report.py: error: ..." on stderr when DIR's files cannot be
+read as btwsim's, 1 for anything else.
+"""
+import argparse
+import base64
+import datetime
+import html
+import io
+import json
+import math
+import os
+import platform
+import re
+import subprocess
+import sys
+import warnings
+import xml.etree.ElementTree as ET
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import plot_run  # noqa: E402
+
+# matplotlib's layout warnings ("Tight layout not applied") say nothing to a reader of the report
+warnings.filterwarnings("ignore", category=UserWarning, module="matplotlib")
+warnings.filterwarnings("ignore", category=UserWarning, module="plot_run")
+
+CONVENTIONS = (("iso", "ISO 2631-1: seat surface, k = 1"), ("paper", "paper: occupant, k = 1.4/1.4/1"))
+# ISO 2631-1 Annex C (the paper's Table 5); half-open [lo, hi), as src/comfort
+BANDS = ((0.0, 0.315, "not uncomfortable"), (0.315, 0.63, "a little uncomfortable"),
+         (0.5, 1.0, "fairly uncomfortable"), (0.8, 1.6, "uncomfortable"),
+         (1.25, 2.5, "very uncomfortable"), (2.0, math.inf, "extremely uncomfortable"))
+LANES = {0: "slow", 1: "fast"}
+
+
+class BadInput(Exception):
+    """DIR's files are not what btwsim writes: exit 2 with this message."""
+
+
+def bands_text(a):
+    if a is None or not (a >= 0):
+        return "-"
+    return " / ".join(name for lo, hi, name in BANDS if lo <= a < hi)
+
+
+def fmt(v, digits=3):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    return f"{v:.{digits}f}" if abs(v) < 1000 else f"{v:.4g}"
+
+
+# ---- reading a run folder ---------------------------------------------------
+def read_csv(path, tolerant):
+    """A btwsim CSV as a numpy structured array ('#' lines skipped).  With
+    `tolerant` (a folder that did not finish), rows whose field count differs
+    from the header's (a line cut by the stop) are dropped.  None when the
+    file has no data row."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            lines = [ln for ln in f if not ln.startswith("#")]
+    except OSError as e:
+        raise BadInput(f"cannot read {path}: {e.strerror}")
+    if not lines:
+        if tolerant:
+            return None
+        raise BadInput(f"{path}: no header row")
+    n = lines[0].count(",")
+    body = [lines[0]] + [ln for ln in lines[1:] if ln.endswith("\n") and ln.count(",") == n] if tolerant else lines
+    if len(body) < 2:
+        return None
+    try:
+        return np.atleast_1d(np.genfromtxt(io.StringIO("".join(body)), delimiter=",", names=True, dtype=None,
+                                           encoding="utf-8", invalid_raise=True))
+    except ValueError as e:
+        raise BadInput(f"{path}: not a btwsim table ({str(e).splitlines()[0]})")
+
+
+def read_provenance(path):
+    """(key -> value of the '# key: value' lines, the effective configuration
+    text) of a PROVENANCE file or any btwsim CSV's header."""
+    keys, config, in_config = {}, [], False
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            for line in f:
+                if not line.startswith("#"):
+                    break
+                if in_config and line.startswith("#   "):
+                    config.append(line[4:].rstrip("\n"))
+                    continue
+                in_config = False
+                text = line[1:].strip()
+                if text.startswith("btwsim ") and "version" not in keys:
+                    keys["version"] = text.split(None, 1)[1]
+                elif text == "effective configuration:":
+                    in_config = True
+                elif ":" in text:
+                    k, v = text.split(":", 1)
+                    keys.setdefault(k.strip(), v.strip()) if k.strip() != "set" else \
+                        keys.setdefault("set", []).append(v.strip())
+    except OSError:
+        pass
+    return keys, "\n".join(config)
+
+
+def xml_paths(root):
+    """{'run.duration': '600', ...} for every attribute of an XML tree, with
+    element[N] (1-based) where an element repeats, as --set names them."""
+    out = {}
+
+    def walk(el, prefix):
+        for k, v in el.attrib.items():
+            out[f"{prefix}{k}" if prefix else k] = v
+        seen = {}
+        for ch in el:
+            if not isinstance(ch.tag, str):
+                continue
+            seen[ch.tag] = seen.get(ch.tag, 0) + 1
+        idx = {}
+        for ch in el:
+            if not isinstance(ch.tag, str):
+                continue
+            idx[ch.tag] = idx.get(ch.tag, 0) + 1
+            name = ch.tag + (f"[{idx[ch.tag]}]" if seen[ch.tag] > 1 else "")
+            walk(ch, f"{prefix}{name}.")
+
+    walk(root, "")
+    return out
+
+
+def overrides(prov, config, run_dir):
+    """The --set assignments of the run: PROVENANCE's '# set:' lines when it
+    has them; else what differs between the study file (when it can still be
+    found) and the configuration as run.  Returns (how, [(path, value, file's
+    value or None)])."""
+    if prov.get("set"):
+        return "recorded in PROVENANCE", [(s.split("=", 1)[0], s.split("=", 1)[-1], None) for s in prov["set"]]
+    study = prov.get("study")
+    if not study or not config:
+        return "no study file named in PROVENANCE", []
+    cands = [study] if os.path.isabs(study) else [study, os.path.join(run_dir, "..", study),
+                                                  os.path.join(HERE, "..", study)]
+    path = next((c for c in cands if os.path.isfile(c)), None)
+    if not path:
+        return f"the study file '{study}' was not found, so the overrides cannot be told apart", []
+    try:
+        ran = xml_paths(ET.fromstring(config.encode("utf-8")))
+        given = xml_paths(ET.parse(path).getroot())
+    except (ET.ParseError, OSError) as e:
+        return f"cannot compare with '{study}': {e}", []
+    diff = [(k, ran.get(k, ""), given.get(k)) for k in sorted(set(ran) | set(given)) if ran.get(k) != given.get(k)]
+    return f"the configuration as run compared with the study file {os.path.normpath(path)} as it is now", diff
+
+
+def load_run(d, tolerant):
+    """Everything the page shows of one run folder, as a dict."""
+    r = {"dir": d, "tolerant": tolerant, "notes": []}
+    sp = os.path.join(d, "summary.json")
+    r["summary"] = None
+    if os.path.exists(sp):
+        try:
+            with open(sp, encoding="utf-8") as f:
+                r["summary"] = json.load(f)
+        except (OSError, ValueError) as e:
+            raise BadInput(f"{sp}: not a btwsim summary ({e})")
+        if not isinstance(r["summary"], dict) or "classes" not in r["summary"]:
+            raise BadInput(f"{sp}: not a btwsim run summary (no \"classes\")")
+    elif not tolerant:
+        raise BadInput(f"{d}: no summary.json")
+    r["prov"], r["config"] = read_provenance(os.path.join(d, "PROVENANCE"))
+    for name in ("crossings", "bridge"):
+        p = os.path.join(d, f"{name}.csv")
+        r[name] = read_csv(p, tolerant) if os.path.exists(p) else None
+        if r[name] is None and not tolerant and name == "crossings":
+            raise BadInput(f"{d}: no crossings.csv")
+    c = r["crossings"]
+    if c is not None:
+        need = {"vtype", "lane_in", "complete", "iso_av_ms2", "paper_av_ms2"}
+        if not need <= set(c.dtype.names):
+            raise BadInput(f"{os.path.join(d, 'crossings.csv')}: expected the columns {', '.join(sorted(need))}")
+    b = r["bridge"]
+    if b is not None and "t_s" not in b.dtype.names:
+        raise BadInput(f"{os.path.join(d, 'bridge.csv')}: no t_s column")
+    r["spacetime"] = os.path.join(d, "spacetime.csv") if os.path.exists(os.path.join(d, "spacetime.csv")) else None
+    r["seats"] = sorted(f for f in os.listdir(d) if f.startswith("seat_") and f.endswith(".csv"))
+    return r
+
+
+def class_stats(r):
+    """{vtype: {"n":, "iso": {"mean": [4], "p95": [4], "band": str}, "paper": ...}}
+    from summary.json, else (a folder that did not finish) from crossings.csv."""
+    s = r["summary"]
+    out = {}
+    if s:
+        for vt, e in s["classes"].items():
+            out[vt] = {"n": e.get("crossings", 0)}
+            for conv, _ in CONVENTIONS:
+                m = e.get(conv, {})
+                out[vt][conv] = {"mean": m.get("mean", [None] * 4), "p95": m.get("p95", [None] * 4),
+                                 "band": m.get("band_of_mean") or bands_text((m.get("mean") or [None] * 4)[3])}
+        return out, "summary.json"
+    c = r["crossings"]
+    if c is None:
+        return {}, "nothing"
+    c = c[c["complete"] == 1]
+    for vt in sorted(set(c["vtype"].tolist())):
+        sel = c[c["vtype"] == vt]
+        out[vt] = {"n": int(sel.size)}
+        for conv, _ in CONVENTIONS:
+            cols = [f"{conv}_aw{a}_ms2" for a in "xyz"] + [f"{conv}_av_ms2"]
+            vals = [np.asarray(sel[k], float) for k in cols]
+            mean = [float(np.mean(v)) for v in vals]
+            out[vt][conv] = {"mean": mean, "p95": [float(np.percentile(v, 95)) for v in vals],
+                             "band": bands_text(mean[3])}
+    return out, "crossings.csv (complete crossings; the run did not write its summary)"
+
+
+# ---- figures ----------------------------------------------------------------
+class Figures:
+    """The PNGs of the page, in order: (file, caption)."""
+
+    def __init__(self, stage, prefix=""):
+        self.stage, self.prefix, self.items, self.notes = stage, prefix, [], []
+
+    def path(self, name):
+        return os.path.join(self.stage, self.prefix + name)
+
+    def add(self, name, caption):
+        self.items.append((self.prefix + name, caption))
+        return self.prefix + name
+
+
+def shrink(path, colors=256):
+    """Re-save a matplotlib PNG as an indexed-colour one (white behind any
+    transparency): a third to a half of the size for plots, the same look.
+    PIL comes with Debian's python3-matplotlib; without it the file stays."""
+    try:
+        from PIL import Image
+    except ImportError:
+        return
+    with Image.open(path) as im:
+        im.load()
+        rgb = Image.new("RGB", im.size, "white")
+        rgb.paste(im, mask=im.getchannel("A") if im.mode == "RGBA" else None)
+    rgb.quantize(colors, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE).save(path, optimize=True)
+
+
+def fig_lanes(c, out):
+    """a_v per class and lane (lane where the crossing entered the deck)."""
+    c = c[c["complete"] == 1]
+    classes = sorted(set(c["vtype"].tolist()))
+    lanes = sorted(set(int(x) for x in c["lane_in"]))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+    for ax, (conv, title) in zip(axes, CONVENTIONS):
+        data, labels, pos = [], [], []
+        for i, cl in enumerate(classes):
+            for j, ln in enumerate(lanes):
+                x = np.asarray(c[f"{conv}_av_ms2"][(c["vtype"] == cl) & (c["lane_in"] == ln)], float)
+                if x.size:
+                    data.append(x)
+                    pos.append(i * (len(lanes) + 1) + j)
+                    labels.append(f"{cl}\nlane {ln} ({LANES.get(ln, '')})\nn = {x.size}")
+        for lo, hi, _ in BANDS[:5]:
+            ax.axhspan(lo, hi, color=plt.cm.RdYlGn_r(lo / 2.5), alpha=0.10, lw=0)
+        bp = ax.boxplot(data, positions=pos, whis=(5, 95), showmeans=True, patch_artist=True, widths=0.7)
+        for k, patch in enumerate(bp["boxes"]):
+            patch.set_facecolor(("tab:blue", "tab:orange")[(pos[k] % (len(lanes) + 1)) % 2])
+            patch.set_alpha(0.45)
+        ax.set_xticks(pos)
+        ax.set_xticklabels(labels, fontsize=7)
+        ax.set_title(title, fontsize=10)
+        top = max((float(np.max(x)) for x in data), default=0.7)
+        ax.set_ylim(0, max(0.7, 1.1 * top))
+    axes[0].set_ylabel("a_v over the crossing [m/s²]")
+    fig.suptitle("comfort per vehicle class and lane (the lane it entered the deck on; box 25–75 %, "
+                 "whiskers 5–95 %, triangle mean)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+
+
+def fig_histograms(c, out):
+    """Histogram of the ISO a_v per class, with the comfort bands' limits."""
+    c = c[c["complete"] == 1]
+    classes = sorted(set(c["vtype"].tolist()))
+    fig, ax = plt.subplots(figsize=(10, 3.8))
+    allv = np.asarray(c["iso_av_ms2"], float)
+    edges = np.linspace(0, max(0.7, 1.05 * float(allv.max())), 41)
+    for cl in classes:
+        ax.hist(np.asarray(c["iso_av_ms2"][c["vtype"] == cl], float), bins=edges, histtype="step", lw=1.5,
+                label=f"{cl} (n = {int(np.sum(c['vtype'] == cl))})")
+    for x in sorted({b for lo, hi, _ in BANDS for b in (lo, hi) if 0 < b < edges[-1]}):
+        ax.axvline(x, color="0.6", lw=0.7, ls=":")
+    ax.set_xlabel("a_v over the crossing, ISO 2631-1 seat surface [m/s²] (dotted: comfort band limits)")
+    ax.set_ylabel("crossings")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+
+
+def run_figures(r, figs, quiet_notes):
+    c, b = r["crossings"], r["bridge"]
+    complete = c[c["complete"] == 1] if c is not None else None
+    if complete is not None and complete.size:
+        plot_run.plot_comfort(r["dir"], figs.path("comfort_classes.png"), c=c)
+        plt.close("all")
+        figs.add("comfort_classes.png", "Comfort per vehicle class: a_v of every complete crossing, ISO 2631-1 "
+                                        "seat surface beside the paper's convention, the Annex C bands shaded.")
+        fig_histograms(c, figs.path("comfort_hist.png"))
+        figs.add("comfort_hist.png", "Distribution of a_v (ISO seat surface) per vehicle class.")
+        fig_lanes(c, figs.path("comfort_lanes.png"))
+        figs.add("comfort_lanes.png", "Comfort per vehicle class and lane (the lane the vehicle entered the deck "
+                                      "on).")
+    else:
+        quiet_notes.append("no complete crossing: no comfort distributions")
+    if b is not None and b.size > 1:
+        names = b.dtype.names
+        pts = [n[:-4] for n in names if n.endswith("_w_m")]
+        point = "midspan" if "midspan" in pts else (pts[0] if pts else None)
+        if point and all(f"{point}_{q}" in names for q in ("v_m", "aw_ms2", "av_ms2", "theta_rad")):
+            plot_run.plot_bridge([r["dir"]], point, figs.path("bridge.png"), full=True, data=[b])
+            plt.close("all")
+            figs.add("bridge.png", f"Deck response at the output point '{point}' (the paper's Figs. 9–13): "
+                                   "vertical and lateral displacement, vertical and lateral acceleration, "
+                                   "torsion.")
+    else:
+        quiet_notes.append("no bridge history (bridge.csv)")
+    if r["spacetime"]:
+        out = figs.path("spacetime.png")
+        p = subprocess.run([sys.executable, os.path.join(HERE, "plot_spacetime.py"), r["spacetime"], out],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        if p.returncode == 0 and os.path.exists(out):
+            figs.add("spacetime.png", "Space-time diagram of the traffic (the paper's Fig. 8): every vehicle at "
+                                      "every rule step, coloured by its speed; the bridge between the dashed "
+                                      "lines.")
+        else:
+            quiet_notes.append("space-time diagram not drawn: " + (p.stderr.strip().splitlines() or ["?"])[-1])
+    if r["seats"]:
+        seat = os.path.join(r["dir"], r["seats"][0])
+        try:
+            plot_run.plot_seat(seat, figs.path("seat.png"))
+            plt.close("all")
+            figs.add("seat.png", f"One driver's comfort-point accelerations ({r['seats'][0]}) with its position "
+                                 "on the deck.")
+        except (ValueError, KeyError, OSError) as e:
+            quiet_notes.append(f"seat history {r['seats'][0]} not drawn: {e}")
+
+
+# ---- page building: one list of blocks rendered to HTML and Markdown ----------
+class Page:
+    def __init__(self):
+        self.blocks = []  # (kind, payload)
+
+    def h(self, level, text, anchor=None):
+        self.blocks.append(("h", (level, text, anchor)))
+
+    def p(self, text, cls=None):
+        self.blocks.append(("p", (text, cls)))
+
+    def table(self, head, rows, groups=None, caption=None):
+        """head: column names; rows: lists of str; groups: [(label, span)]
+        over the head."""
+        self.blocks.append(("table", (head, rows, groups, caption)))
+
+    def img(self, name, caption):
+        self.blocks.append(("img", (name, caption)))
+
+    def pre(self, text, lang=""):
+        self.blocks.append(("pre", (text, lang)))
+
+    def link(self, text, href, note=""):
+        self.blocks.append(("link", (text, href, note)))
+
+
+def inline(text):
+    """HTML of a plain text, with `code` spans."""
+    parts = text.split("`")
+    return "".join(f"<code>{html.escape(s)}</code>" if i % 2 else html.escape(s) for i, s in enumerate(parts))
+
+
+CSS = """
+body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;max-width:1180px;margin:1.5em auto;
+padding:0 1em;color:#222;line-height:1.45}
+h1{font-size:1.6em;margin-bottom:.2em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:1.8em}
+table{border-collapse:collapse;margin:.6em 0 1.2em;font-size:.92em}
+th,td{border:1px solid #bbb;padding:.25em .6em;text-align:right}th{background:#eef}
+td.l,th.l{text-align:left}caption{text-align:left;font-weight:600;padding:.3em 0}
+figure{margin:1em 0 1.6em}figure img{max-width:100%;height:auto;border:1px solid #ddd}
+figcaption{font-size:.9em;color:#444}pre{background:#f6f6f6;padding:.7em;overflow-x:auto;font-size:.85em}
+.incomplete{background:#b00020;color:#fff;font-size:1.35em;font-weight:700;padding:.7em 1em;border-radius:4px}
+.note{color:#555;font-size:.92em}#btw-image-check{color:#555;font-size:.85em}
+"""
+
+# On load: every <img> decoded (complete and naturalWidth > 0)?  The result
+# goes into #btw-image-check, where a headless browser's DOM dump shows it
+# (tests/cli/report_browser.sh).
+CHECK_JS = """
+window.addEventListener("load", function () {
+  var imgs = document.images, ok = 0, bad = [];
+  for (var i = 0; i < imgs.length; i++) {
+    if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++;
+    else bad.push(imgs[i].getAttribute("alt") || ("image " + (i + 1)));
+  }
+  var p = document.getElementById("btw-image-check");
+  p.setAttribute("data-state", bad.length ? "failed" : "ok");
+  p.textContent = bad.length
+    ? "image check: FAILED, " + ok + " of " + imgs.length + " images loaded; broken: " + bad.join(", ")
+    : "image check: ok, all " + imgs.length + " images loaded";
+});
+"""
+
+
+def render_html(page, title, stage, banner):
+    out = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+           '<meta name="viewport" content="width=device-width, initial-scale=1">',
+           f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>"]
+    if banner:
+        out.append(f'<p class="incomplete" id="btw-incomplete">{inline(banner)}</p>')
+    out.append(f"<h1>{html.escape(title)}</h1>")
+    for kind, x in page.blocks:
+        if kind == "h":
+            level, text, anchor = x
+            a = f' id="{html.escape(anchor)}"' if anchor else ""
+            out.append(f"<h{level}{a}>{inline(text)}</h{level}>")
+        elif kind == "p":
+            text, cls = x
+            out.append(f'<p class="{cls}">{inline(text)}</p>' if cls else f"<p>{inline(text)}</p>")
+        elif kind == "table":
+            head, rows, groups, caption = x
+            t = ["<table>"]
+            if caption:
+                t.append(f"<caption>{inline(caption)}</caption>")
+            if groups:
+                t.append("<tr>" + "".join(f'<th colspan="{span}">{inline(g)}</th>' for g, span in groups) + "</tr>")
+            numeric = [all(is_number(r[i]) for r in rows if i < len(r)) and i >= 1 for i in range(len(head))]
+            t.append("<tr>" + "".join(f"<th>{inline(h)}</th>" if numeric[i] else f'<th class="l">{inline(h)}</th>'
+                                      for i, h in enumerate(head)) + "</tr>")
+            for row in rows:
+                cells = [f"<td>{inline(str(v))}</td>" if i < len(numeric) and numeric[i]
+                         else f'<td class="l">{inline(str(v))}</td>' for i, v in enumerate(row)]
+                t.append("<tr>" + "".join(cells) + "</tr>")
+            t.append("</table>")
+            out.append("\n".join(t))
+        elif kind == "img":
+            name, caption = x
+            with open(os.path.join(stage, name), "rb") as f:
+                data = base64.b64encode(f.read()).decode("ascii")
+            out.append(f'<figure><img alt="{html.escape(name)}" src="data:image/png;base64,{data}">'
+                       f"<figcaption>{inline(caption)}</figcaption></figure>")
+        elif kind == "pre":
+            out.append(f"<pre>{html.escape(x[0])}</pre>")
+        elif kind == "link":
+            text, href, note = x
+            out.append(f'<p><a href="{html.escape(href)}">{inline(text)}</a> {inline(note)}</p>')
+    out.append('<p id="btw-image-check" data-state="pending">image check: not run (JavaScript is off)</p>')
+    out.append(f"<script>{CHECK_JS}</script></body></html>")
+    return "\n".join(out) + "\n"
+
+
+def is_number(v):
+    """A table cell that is a number (or '-'), right-aligned."""
+    return bool(re.match(r"^(-|[-+]?[0-9][0-9.e+-]*( \(.*\))?)$", str(v))) or str(v) == ""
+
+
+def md_cell(v):
+    return str(v).replace("|", "\\|").replace("\n", " ")
+
+
+def render_md(page, title, banner):
+    out = []
+    if banner:
+        out += [f"> **{banner}**", ""]
+    out += [f"# {title}", ""]
+    for kind, x in page.blocks:
+        if kind == "h":
+            level, text, anchor = x
+            out += [("#" * level) + " " + text + (f' <a id="{anchor}"></a>' if anchor else ""), ""]
+        elif kind == "p":
+            out += [x[0], ""]
+        elif kind == "table":
+            head, rows, groups, caption = x
+            if caption:
+                out += [f"**{caption}**", ""]
+            if groups:  # Markdown has no column groups: prefix the group to each name
+                names, k = [], 0
+                for g, span in groups:
+                    for _ in range(span):
+                        names.append(f"{g}: {head[k]}" if g and span > 1 else head[k])
+                        k += 1
+                head = names
+            out.append("| " + " | ".join(md_cell(h) for h in head) + " |")
+            numeric = [all(is_number(r[i]) for r in rows if i < len(r)) and i >= 1 for i in range(len(head))]
+            out.append("|" + "|".join("--:" if numeric[i] else ":--" for i in range(len(head))) + "|")
+            for row in rows:
+                out.append("| " + " | ".join(md_cell(v) for v in row) + " |")
+            out.append("")
+        elif kind == "img":
+            name, caption = x
+            out += [f"![{name}]({name})", "", f"*{caption}*", ""]
+        elif kind == "pre":
+            fence = "```"
+            out += [fence + x[1], x[0], fence, ""]
+        elif kind == "link":
+            text, href, note = x
+            out += [f"[{text}]({href}) {note}".rstrip(), ""]
+    return "\n".join(out) + "\n"
+
+
+# ---- the run page -----------------------------------------------------------
+def comfort_tables(page, stats, source, title_suffix=""):
+    """The paper's Tables 6–8 layout: per vehicle class (the paper's case),
+    one row per convention (the paper's models), a_x a_y a_z a_v and the
+    comfort bands; the mean over crossings, then the 95th percentile."""
+    if not stats:
+        page.p("No comfort results: no complete crossing was recorded.", "note")
+        return
+    for stat, label in (("mean", "mean over the complete crossings"), ("p95", "95th percentile over the "
+                                                                              "complete crossings")):
+        rows = []
+        for vt, e in stats.items():
+            for k, (conv, conv_label) in enumerate(CONVENTIONS):
+                v = e[conv][stat]
+                a_v = v[3] if v else None
+                band = e[conv]["band"] if stat == "mean" else bands_text(a_v)
+                first = f"{vt} (n = {e['n']})" if k == 0 else ""
+                rows.append([first, conv_label] + [fmt(x) for x in (v or [None] * 4)] +
+                            [band if e["n"] else "no complete crossing"])
+        page.table(["Vehicle class", "Convention", "a_x", "a_y", "a_z", "a_v", "Comfort or discomfort"], rows,
+                   caption=f"Ride comfort per vehicle class, {label} (m/s²){title_suffix}")
+    page.p(f"a_x, a_y, a_z: frequency-weighted r.m.s. accelerations over a crossing (ISO 2631-1: W_d, W_d, W_k); "
+           f"a_v = sqrt(k_x² a_x² + k_y² a_y² + k_z² a_z²). The ISO row is the comfort of a seated person on the "
+           f"seat surface (k = 1); the paper row reproduces the paper's Tables 6–8 (the occupant mass, the health "
+           f"factors 1.4/1.4/1). Comfort: every ISO 2631-1 Annex C band the value falls in (the bands overlap). "
+           f"From {source}.", "note")
+
+
+def lane_table(page, c):
+    c = c[c["complete"] == 1]
+    rows = []
+    for vt in sorted(set(c["vtype"].tolist())):
+        for ln in sorted(set(int(x) for x in c["lane_in"])):
+            sel = c[(c["vtype"] == vt) & (c["lane_in"] == ln)]
+            if not sel.size:
+                continue
+            iso, pap = np.asarray(sel["iso_av_ms2"], float), np.asarray(sel["paper_av_ms2"], float)
+            rows.append([vt, f"{ln} ({LANES.get(ln, '')})", str(sel.size), fmt(float(iso.mean())),
+                         fmt(float(np.percentile(iso, 95))), bands_text(float(iso.mean())), fmt(float(pap.mean())),
+                         fmt(float(np.percentile(pap, 95))), bands_text(float(pap.mean()))])
+    if rows:
+        page.table(["Vehicle class", "Lane", "n", "mean a_v", "p95 a_v", "comfort (mean)", "mean a_v", "p95 a_v",
+                    "comfort (mean)"], rows,
+                   groups=[("", 3), ("ISO 2631-1 seat, k = 1", 3), ("paper, 1.4/1.4/1", 3)],
+                   caption="a_v per vehicle class and lane (the lane the crossing entered the deck on; m/s²)")
+
+
+def bridge_table(page, s):
+    pts = (s or {}).get("bridge") or {}
+    if not pts:
+        return
+    rows = []
+    for name, e in pts.items():
+        rows.append([name, fmt(e.get("x_m"), 1), fmt(100 * e["max_abs_w_m"], 2) if "max_abs_w_m" in e else "-",
+                     fmt(100 * e["max_abs_v_m"], 2) if "max_abs_v_m" in e else "-",
+                     fmt(1000 * e["max_abs_theta_rad"], 3) if "max_abs_theta_rad" in e else "-",
+                     fmt(e.get("max_abs_aw_ms2"), 4), fmt(e.get("max_abs_av_ms2"), 4),
+                     fmt(100 * e["rms_w_m"], 2) if "rms_w_m" in e else "-"])
+    page.table(["Point", "x [m]", "max |w| [cm]", "max |v| [cm]", "max |θ| [mrad]", "max |a_w| [m/s²]",
+                "max |a_v| [m/s²]", "rms w [cm]"], rows,
+               caption="Bridge peaks over the recorded time at the output points (summary.json)")
+
+
+def banner_text(state, reason, d):
+    if state == "complete":
+        return None
+    what = {"partial": "the run did not finish", "running": "a btwsim run is still writing this folder"}[state]
+    text = f"INCOMPLETE: {os.path.basename(os.path.normpath(d))} is not a complete output ({what})"
+    if reason:
+        text += f"; FAILED says: {reason}"
+    return text + ". Every number below covers only what was written before it stopped."
+
+
+def provenance_section(page, r, args, include_config=True):
+    prov, s = r["prov"], r["summary"] or {}
+    rows = [["btwsim version of the run", prov.get("version", s.get("btwsim", "?"))],
+            ["command", prov.get("command", s.get("command", "?"))],
+            ["study file", prov.get("study", s.get("study", "?"))],
+            ["seed", str(prov.get("seed", s.get("seed", "?")))]]
+    for k, v in prov.items():
+        if k not in ("version", "command", "study", "seed", "set"):
+            rows.append([k, str(v)])
+    if "date" not in prov:
+        try:
+            t = os.path.getmtime(os.path.join(r["dir"], "PROVENANCE"))
+            rows.append(["date of the run", datetime.datetime.fromtimestamp(t).astimezone().isoformat(
+                timespec="seconds") + " (PROVENANCE's file time: the run's start)"])
+        except OSError:
+            pass
+    if "host" not in prov:
+        rows.append(["host of the run", "not recorded in the run's PROVENANCE"])
+    if s.get("wall_s") is not None:
+        rows.append(["wall time of the run", f"{s['wall_s']:.1f} s"])
+    rows.append(["report made", datetime.datetime.now().astimezone().isoformat(timespec="seconds") +
+                 f" on {platform.node() or '?'} by btwsim report {args.btwsim or '?'}"])
+    rows.append(["folder", os.path.abspath(r["dir"])])
+    page.table(["", "value"], [[k, v] for k, v in rows], caption="Provenance")
+    if not include_config:
+        return
+    how, sets = overrides(prov, r["config"], r["dir"])
+    page.h(3, "Command-line assignments (--set, --seed)")
+    if sets:
+        page.table(["path", "as run", "in the study file"],
+                   [[k, v if v != "" else "(removed)", "-" if f is None else f] for k, v, f in sets],
+                   caption=f"Assignments: {how}")
+    else:
+        page.p(f"None found ({how}).", "note")
+    if r["config"]:
+        page.h(3, "The study as run (the effective configuration, from PROVENANCE)")
+        page.pre(r["config"], "xml")
+
+
+def run_page(r, args, figs, page, level=2, full=True):
+    s = r["summary"] or {}
+    stats, source = class_stats(r)
+    notes = []
+    if full:
+        run_figures(r, figs, notes)
+    lines = []
+    for key, label in (("traffic", "traffic"), ("occupancy", "occupancy"), ("road", "road"), ("wind", "wind")):
+        if s.get(key) is not None:
+            lines.append(f"{label}: {s[key]}")
+    if s.get("duration_s") is not None:
+        lines.append(f"{s['duration_s']:g} s recorded after {s.get('settle_s', 0):g} s of settling, dt "
+                     f"{s.get('dt_s', 0):g} s, {s.get('solver', '?')} solver, {s.get('modes', '?')} modes")
+    cr = s.get("crossings") or {}
+    if cr:
+        lines.append(f"crossings: {cr.get('complete', 0)} complete, {cr.get('incomplete', 0)} incomplete (on the deck "
+                     f"at the start or the end)")
+    if lines:
+        page.p("; ".join(lines) + ".")
+    if cr.get("short_record"):
+        page.p(f"{cr['short_record']} of the complete crossings are shorter than the 227 s ISO 2631-1 asks for its "
+               "0.5 Hz band (short_record in crossings.csv): their a_w carry a larger statistical error.", "note")
+    if cr.get("airborne_over_threshold"):
+        page.p(f"{cr['airborne_over_threshold']} crossings had a wheel off the deck for longer than the warning "
+               "threshold (airborne_fraction in crossings.csv).", "note")
+    page.h(level, "Ride comfort (the paper's Tables 6–8)", "comfort" if level == 2 else None)
+    comfort_tables(page, stats, source)
+    if full:
+        for name, cap in figs.items:
+            if name.startswith(figs.prefix + "comfort_classes") or name.startswith(figs.prefix + "comfort_hist"):
+                page.img(name, cap)
+        if r["crossings"] is not None and (r["crossings"]["complete"] == 1).any():
+            page.h(level + 1, "Per lane")
+            lane_table(page, r["crossings"])
+            for name, cap in figs.items:
+                if name.startswith(figs.prefix + "comfort_lanes"):
+                    page.img(name, cap)
+    page.h(level, "Bridge response (the paper's Figs. 9–13)", "bridge" if level == 2 else None)
+    bridge_table(page, s)
+    for name, cap in figs.items:
+        if name.startswith(figs.prefix + "bridge"):
+            page.img(name, cap)
+    if full:
+        page.h(level, "Traffic (the paper's Fig. 8)", "traffic")
+        shown = False
+        for name, cap in figs.items:
+            if name.startswith(figs.prefix + "spacetime"):
+                page.img(name, cap)
+                shown = True
+        if not shown:
+            page.p("No space-time data in this folder (spacetime.csv: `<traffic><output spaceTime=\"true\">`).",
+                   "note")
+        for name, cap in figs.items:
+            if name.startswith(figs.prefix + "seat"):
+                page.h(level + 1, "A driver's seat")
+                page.img(name, cap)
+    for n in notes:
+        page.p(n, "note")
+
+
+# ---- the sweep page ---------------------------------------------------------
+def load_sweep(d, tolerant):
+    """(meta from sweep.json, rows of sweep.csv as dicts, the varied
+    parameters' column names, the case column's name)."""
+    jp, cp = os.path.join(d, "sweep.json"), os.path.join(d, "sweep.csv")
+    try:
+        with open(jp, encoding="utf-8") as f:
+            meta = json.load(f)
+    except OSError as e:
+        if not tolerant:
+            raise BadInput(f"cannot read {jp}: {e.strerror}")
+        meta = {}
+    except ValueError as e:
+        raise BadInput(f"{jp}: not a btwsim sweep summary ({e})")
+    rows = []
+    if os.path.exists(cp):
+        import csv
+        with open(cp, encoding="utf-8", errors="replace") as f:
+            body = [ln for ln in f if not ln.startswith("#")]
+        rd = list(csv.reader(body))
+        if rd:
+            head = rd[0]
+            rows = [dict(zip(head, r)) for r in rd[1:] if len(r) == len(head)]
+    elif not tolerant:
+        raise BadInput(f"{d}: no sweep.csv")
+    params = sweep_params(meta, rows)
+    case_col = next((k for k in ("case", "case_id", "id", "name") if rows and k in rows[0]), None)
+    return meta, rows, params, case_col
+
+
+def sweep_params(meta, rows):
+    """The varied parameters: sweep.json's list (names or {"path": ...}), else
+    the CSV's columns named like study paths (with a '.'), plus 'seed' when
+    it varies."""
+    p = meta.get("parameters") if isinstance(meta, dict) else None
+    names = []
+    if isinstance(p, dict):
+        names = list(p.keys())
+    elif isinstance(p, list):
+        for e in p:
+            names.append(e if isinstance(e, str) else (e.get("path") or e.get("name")) if isinstance(e, dict) else None)
+    names = [n for n in names if n]
+    if not names and rows:
+        names = [k for k in rows[0] if "." in k]
+    if rows and "seed" in rows[0] and "seed" not in names and len({r["seed"] for r in rows}) > 1:
+        names.append("seed")
+    if rows:
+        names = [n for n in names if n in rows[0]]
+    return names
+
+
+def num(v):
+    try:
+        x = float(v)
+        return x if math.isfinite(x) else None
+    except (TypeError, ValueError):
+        return None
+
+
+def result_columns(rows):
+    """(a_v columns by (class, convention, stat), bridge peak columns)."""
+    if not rows:
+        return {}, []
+    av, peaks = {}, []
+    for k in rows[0]:
+        m = re.match(r"^(.+?)_(iso|paper)_(mean|p95)_av_ms2$", k)
+        if m:
+            av[(m.group(1), m.group(2), m.group(3))] = k
+        elif k.startswith(("max_abs_", "bridge_")) or re.match(r"^.+_max_abs_(w|v|theta|aw|av)_", k):
+            peaks.append(k)
+    return av, peaks
+
+
+def fig_against(rows, param, cols, labels, ylabel, title, out):
+    xs_raw = [r.get(param, "") for r in rows]
+    numeric = all(num(x) is not None for x in xs_raw)
+    cats = sorted(set(xs_raw), key=lambda v: (num(v) is None, num(v) or 0, v))
+    xpos = {v: (num(v) if numeric else i) for i, v in enumerate(cats)}
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for col, lab in zip(cols, labels):
+        pts = [(xpos[r.get(param, "")], num(r.get(col))) for r in rows if num(r.get(col)) is not None]
+        if not pts:
+            continue
+        x, y = np.array(pts).T
+        line = ax.plot(x, y, "o", ms=4, alpha=0.6)[0]
+        ux = sorted(set(x))
+        ax.plot(ux, [float(np.mean(y[x == u])) for u in ux], "-", color=line.get_color(), label=lab)
+    if not numeric:
+        ax.set_xticks(range(len(cats)))
+        ax.set_xticklabels(cats)
+    ax.set_xlabel(param)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+
+
+def sweep_page(d, args, figs, page, tolerant):
+    meta, rows, params, case_col = load_sweep(d, tolerant)
+    if meta.get("base"):
+        page.p(f"Base study: `{meta['base']}`.")
+    n_failed = sum(1 for r in rows if r.get("status", "ok") not in ("ok", "done", "complete", ""))
+    page.p(f"{len(rows)} cases" + (f", {n_failed} failed" if n_failed else "") +
+           (f"; varied: {', '.join(params)}" if params else "") + ".")
+    page.h(2, "Cases", "cases")
+    if rows:
+        head = list(rows[0].keys())
+        page.table(head, [[r.get(h, "") for h in head] for r in rows], caption="sweep.csv")
+    else:
+        page.p("sweep.csv has no case.", "note")
+    av, peaks = result_columns(rows)
+    page.h(2, "Against each varied parameter", "trends")
+    if not params:
+        page.p("No varied parameter found in sweep.json or sweep.csv.", "note")
+    for i, prm in enumerate(params):
+        page.h(3, prm)
+        for conv, conv_label in CONVENTIONS:
+            cols = sorted(k for k in av if k[1] == conv and k[2] == "mean")
+            if cols:
+                name = f"sweep_av_{conv}_{i + 1}.png"
+                fig_against(rows, prm, [av[k] for k in cols], [k[0] for k in cols], "mean a_v [m/s²]",
+                            f"mean a_v per class against {prm} ({conv_label}); dots: cases, line: their mean",
+                            figs.path(name))
+                page.img(figs.add(name, f"Mean a_v per vehicle class against {prm}, {conv_label}."), "")
+        if peaks:
+            groups = {}
+            for k in peaks:
+                unit = k.rsplit("_", 1)[-1]
+                groups.setdefault(unit, []).append(k)
+            for unit, cols in sorted(groups.items()):
+                name = f"sweep_bridge_{i + 1}_{unit}.png"
+                fig_against(rows, prm, cols, cols, f"peak [{unit}]", f"bridge peaks against {prm}",
+                            figs.path(name))
+                page.img(figs.add(name, f"Bridge peaks ({unit}) against {prm}."), "")
+    # every image block above carries an empty caption: give them their figure caption
+    page.blocks = [("img", (b[1][0], dict(figs.items).get(b[1][0], ""))) if b[0] == "img" else b for b in page.blocks]
+    page.h(2, "Each case", "each-case")
+    final = args.final or args.out
+    for k, r in enumerate(rows):
+        cid = r.get(case_col, str(k + 1)) if case_col else str(k + 1)
+        cdir = os.path.join(d, "cases", cid)
+        anchor = "case-" + re.sub(r"[^A-Za-z0-9_-]", "_", cid)
+        page.h(3, f"Case {cid}" + ("" if not params else ": " + ", ".join(f"{p} = {r.get(p, '')}" for p in params)),
+               anchor)
+        if not os.path.isdir(cdir):
+            page.p(f"No folder cases/{cid}: " + (r.get("error") or r.get("status") or "not run") + ".", "note")
+            continue
+        if not os.path.exists(os.path.join(cdir, "summary.json")):
+            page.p(f"cases/{cid} holds no summary.json (the case did not complete"
+                   + (f": {r['error']}" if r.get("error") else "") + ").", "note")
+            continue
+        try:
+            rr = load_run(cdir, tolerant=True)
+        except BadInput as e:
+            page.p(f"cases/{cid} cannot be read: {e}", "note")
+            continue
+        run_page(rr, args, figs, page, level=4, full=False)
+        rel = os.path.relpath(cdir, os.path.abspath(final))
+        page.link(f"cases/{cid}", rel, f"— its files; `btwsim report {os.path.join(d, 'cases', cid)}` draws its "
+                                       "full report.")
+    return meta, rows
+
+
+# ---- main ---------------------------------------------------------------------
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("dir")
+    ap.add_argument("--kind", choices=["run", "sweep"], required=True)
+    ap.add_argument("--out", required=True, help="folder to write into (exists, empty)")
+    ap.add_argument("--final", default=None, help="where the files will end up")
+    ap.add_argument("--state", choices=["complete", "partial", "running"], default="complete")
+    ap.add_argument("--reason", default="")
+    ap.add_argument("--btwsim", default="")
+    ap.add_argument("--colors", type=int, default=256, help="palette size of the PNGs (smaller: smaller files)")
+    a = ap.parse_args()
+    tolerant = a.state != "complete"
+    page = Page()
+    figs = Figures(a.out)
+    banner = banner_text(a.state, a.reason, a.dir)
+    if a.kind == "run":
+        r = load_run(a.dir, tolerant)
+        name = (r["summary"] or {}).get("name") or os.path.basename(os.path.normpath(a.dir))
+        title = f"btwsim run: {name}"
+        run_page(r, a, figs, page)
+        page.h(2, "Configuration and provenance", "provenance")
+        provenance_section(page, r, a)
+    else:
+        title = f"btwsim sweep: {os.path.basename(os.path.normpath(a.dir))}"
+        meta, rows = sweep_page(a.dir, a, figs, page, tolerant)
+        page.h(2, "Configuration and provenance", "provenance")
+        prov, config = read_provenance(os.path.join(a.dir, "PROVENANCE"))
+        r = {"dir": a.dir, "prov": prov, "config": config, "summary": {}}
+        provenance_section(page, r, a, include_config=False)
+        spec = meta.get("sweep_file") or meta.get("sweep")
+        if config:
+            page.h(3, "The sweep file as run (from PROVENANCE)")
+            page.pre(config, "xml")
+        elif isinstance(spec, str):
+            page.pre(spec, "xml")
+    if banner:
+        title = "INCOMPLETE — " + title
+    for name in sorted(os.listdir(a.out)):
+        if name.endswith(".png"):
+            shrink(os.path.join(a.out, name), a.colors)
+    with open(os.path.join(a.out, "report.html"), "w", encoding="utf-8") as f:
+        f.write(render_html(page, title, a.out, banner))
+    with open(os.path.join(a.out, "report.md"), "w", encoding="utf-8") as f:
+        f.write(render_md(page, title, banner))
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except BadInput as e:
+        print(f"report.py: error: {e}", file=sys.stderr)
+        sys.exit(2)
