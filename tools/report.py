@@ -594,10 +594,10 @@ def bridge_table(page, s):
                caption="Bridge peaks over the recorded time at the output points (summary.json)")
 
 
-def banner_text(state, reason, d):
+def banner_text(state, reason, d, kind="run"):
     if state == "complete":
         return None
-    what = {"partial": "the run did not finish", "running": "a btwsim run is still writing this folder"}[state]
+    what = {"partial": f"the {kind} did not finish", "running": f"a btwsim {kind} is still writing this folder"}[state]
     text = f"INCOMPLETE: {os.path.basename(os.path.normpath(d))} is not a complete output ({what})"
     if reason:
         text += f"; FAILED says: {reason}"
@@ -705,53 +705,40 @@ def run_page(r, args, figs, page, level=2, full=True):
 
 # ---- the sweep page ---------------------------------------------------------
 def load_sweep(d, tolerant):
-    """(meta from sweep.json, rows of sweep.csv as dicts, the varied
-    parameters' column names, the case column's name)."""
+    """The sweep folder (docs/sweep.md): (sweep.json as a dict, sweep.csv's
+    rows as dicts in case order).  A sweep that has not finished has neither
+    table: its finished cases/<id>/ folders stand in (no parameters known)."""
     jp, cp = os.path.join(d, "sweep.json"), os.path.join(d, "sweep.csv")
-    try:
-        with open(jp, encoding="utf-8") as f:
-            meta = json.load(f)
-    except OSError as e:
-        if not tolerant:
-            raise BadInput(f"cannot read {jp}: {e.strerror}")
-        meta = {}
-    except ValueError as e:
-        raise BadInput(f"{jp}: not a btwsim sweep summary ({e})")
-    rows = []
+    meta, rows = {}, []
+    if os.path.exists(jp):
+        try:
+            with open(jp, encoding="utf-8") as f:
+                meta = json.load(f)
+        except (OSError, ValueError) as e:
+            raise BadInput(f"{jp}: not a btwsim sweep table ({e})")
+        if not isinstance(meta, dict) or not isinstance(meta.get("cases"), list):
+            raise BadInput(f"{jp}: not a btwsim sweep table (no \"cases\" list)")
+    elif not tolerant:
+        raise BadInput(f"{d}: no sweep.json")
     if os.path.exists(cp):
         import csv
-        with open(cp, encoding="utf-8", errors="replace") as f:
+        with open(cp, encoding="utf-8", errors="replace", newline="") as f:
             body = [ln for ln in f if not ln.startswith("#")]
         rd = list(csv.reader(body))
-        if rd:
-            head = rd[0]
-            rows = [dict(zip(head, r)) for r in rd[1:] if len(r) == len(head)]
+        if not rd or "case" not in rd[0]:
+            raise BadInput(f"{cp}: not a btwsim sweep table (no 'case' column)")
+        rows = [dict(zip(rd[0], r)) for r in rd[1:] if len(r) == len(rd[0])]
     elif not tolerant:
         raise BadInput(f"{d}: no sweep.csv")
-    params = sweep_params(meta, rows)
-    case_col = next((k for k in ("case", "case_id", "id", "name") if rows and k in rows[0]), None)
-    return meta, rows, params, case_col
-
-
-def sweep_params(meta, rows):
-    """The varied parameters: sweep.json's list (names or {"path": ...}), else
-    the CSV's columns named like study paths (with a '.'), plus 'seed' when
-    it varies."""
-    p = meta.get("parameters") if isinstance(meta, dict) else None
-    names = []
-    if isinstance(p, dict):
-        names = list(p.keys())
-    elif isinstance(p, list):
-        for e in p:
-            names.append(e if isinstance(e, str) else (e.get("path") or e.get("name")) if isinstance(e, dict) else None)
-    names = [n for n in names if n]
-    if not names and rows:
-        names = [k for k in rows[0] if "." in k]
-    if rows and "seed" in rows[0] and "seed" not in names and len({r["seed"] for r in rows}) > 1:
-        names.append("seed")
-    if rows:
-        names = [n for n in names if n in rows[0]]
-    return names
+    if not meta and tolerant:  # an unfinished sweep: the case folders it has written so far
+        cdir = os.path.join(d, "cases")
+        ids = sorted(n for n in os.listdir(cdir) if os.path.isdir(os.path.join(cdir, n))) if os.path.isdir(cdir) else []
+        meta = {"parameters": [], "cases": [{"case": n, "status": "ok" if os.path.exists(
+            os.path.join(cdir, n, "summary.json")) else "unfinished", "dir": f"cases/{n}", "parameters": {}}
+            for n in ids if not n.endswith(".partial")] + [
+            {"case": n[:-8], "status": "running or stopped", "dir": f"cases/{n}", "parameters": {}}
+            for n in ids if n.endswith(".partial")]}
+    return meta, rows
 
 
 def num(v):
@@ -762,111 +749,219 @@ def num(v):
         return None
 
 
-def result_columns(rows):
-    """(a_v columns by (class, convention, stat), bridge peak columns)."""
-    if not rows:
-        return {}, []
-    av, peaks = {}, []
-    for k in rows[0]:
-        m = re.match(r"^(.+?)_(iso|paper)_(mean|p95)_av_ms2$", k)
-        if m:
-            av[(m.group(1), m.group(2), m.group(3))] = k
-        elif k.startswith(("max_abs_", "bridge_")) or re.match(r"^.+_max_abs_(w|v|theta|aw|av)_", k):
-            peaks.append(k)
-    return av, peaks
+def case_value(case, path):
+    """A case's number at a dotted path of its sweep.json entry
+    ("classes.sedan.iso.mean.3", "bridge.midspan.max_abs_w_m")."""
+    v = case
+    for k in path.split("."):
+        if isinstance(v, dict):
+            v = v.get(k)
+        elif isinstance(v, list) and k.isdigit() and int(k) < len(v):
+            v = v[int(k)]
+        else:
+            return None
+    return num(v)
 
 
-def fig_against(rows, param, cols, labels, ylabel, title, out):
-    xs_raw = [r.get(param, "") for r in rows]
+def fig_against(cases, param, series, ylabel, title, out, ax=None):
+    """series: [(label, dotted path)]: each case a dot, the mean over the
+    cases with the same value a line (the other parameters and the seeds
+    make the spread)."""
+    xs_raw = [str(c.get("parameters", {}).get(param, "")) for c in cases]
     numeric = all(num(x) is not None for x in xs_raw)
     cats = sorted(set(xs_raw), key=lambda v: (num(v) is None, num(v) or 0, v))
     xpos = {v: (num(v) if numeric else i) for i, v in enumerate(cats)}
-    fig, ax = plt.subplots(figsize=(8, 4))
-    for col, lab in zip(cols, labels):
-        pts = [(xpos[r.get(param, "")], num(r.get(col))) for r in rows if num(r.get(col)) is not None]
+    own = ax is None
+    if own:
+        fig, ax = plt.subplots(figsize=(8, 3.8))
+    for lab, path in series:
+        pts = [(xpos[x], case_value(c, path)) for x, c in zip(xs_raw, cases) if case_value(c, path) is not None]
         if not pts:
             continue
-        x, y = np.array(pts).T
-        line = ax.plot(x, y, "o", ms=4, alpha=0.6)[0]
-        ux = sorted(set(x))
+        x, y = np.array(pts, dtype=float).T
+        line = ax.plot(x, y, "o", ms=4, alpha=0.55)[0]
+        ux = sorted(set(x.tolist()))
         ax.plot(ux, [float(np.mean(y[x == u])) for u in ux], "-", color=line.get_color(), label=lab)
     if not numeric:
         ax.set_xticks(range(len(cats)))
         ax.set_xticklabels(cats)
     ax.set_xlabel(param)
     ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=7)
+    ax.set_title(title, fontsize=9)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
+    if own:
+        fig.tight_layout()
+        fig.savefig(out, dpi=100)
+        plt.close(fig)
+
+
+PEAKS = (("max_abs_w_m", "max |w| [m]"), ("max_abs_v_m", "max |v| [m]"), ("max_abs_aw_ms2", "max |a_w| [m/s²]"),
+         ("max_abs_theta_rad", "max |θ| [rad]"))
+
+
+def sweep_trends(meta, cases, figs, page):
+    params = [p for p in meta.get("parameters", []) if isinstance(p, str)]
+    classes = meta.get("classes") or sorted({k for c in cases for k in (c.get("classes") or {})})
+    points = meta.get("points") or sorted({k for c in cases for k in (c.get("bridge") or {})})
+    ok = [c for c in cases if c.get("status") in ("ok", "resumed")]
+    page.h(2, "Against each varied parameter", "trends")
+    if not params or not ok:
+        page.p("No varied parameter and finished case to plot against.", "note")
+        return
+    page.p("Each dot is a case; the line joins the means over the cases that share the value (the other "
+           "parameters and the seeds make the spread).", "note")
+    for i, prm in enumerate(params):
+        page.h(3, prm)
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+        for ax, (conv, label) in zip(axes, CONVENTIONS):
+            fig_against(ok, prm, [(cl, f"classes.{cl}.{conv}.mean.3") for cl in classes], "mean a_v [m/s²]",
+                        label, None, ax=ax)
+        fig.suptitle(f"mean a_v per vehicle class against {prm}", fontsize=10)
+        fig.tight_layout()
+        name = f"sweep_av_{i + 1}.png"
+        fig.savefig(figs.path(name), dpi=100)
+        plt.close(fig)
+        page.img(figs.add(name, f"Mean a_v over the crossings per vehicle class against {prm}: ISO 2631-1 seat "
+                                "surface (left), the paper's convention (right)."), "")
+        if points:
+            fig, axes = plt.subplots(1, len(PEAKS), figsize=(14, 3.6))
+            for ax, (key, label) in zip(axes, PEAKS):
+                fig_against(ok, prm, [(p, f"bridge.{p}.{key}") for p in points], label, label, None, ax=ax)
+            fig.suptitle(f"bridge peaks against {prm}", fontsize=10)
+            fig.tight_layout()
+            name = f"sweep_bridge_{i + 1}.png"
+            fig.savefig(figs.path(name), dpi=100)
+            plt.close(fig)
+            page.img(figs.add(name, f"Bridge peaks at the output points against {prm}."), "")
+    captions = dict(figs.items)
+    page.blocks = [("img", (b[1][0], captions.get(b[1][0], b[1][1]))) if b[0] == "img" else b for b in page.blocks]
 
 
 def sweep_page(d, args, figs, page, tolerant):
-    meta, rows, params, case_col = load_sweep(d, tolerant)
-    if meta.get("base"):
-        page.p(f"Base study: `{meta['base']}`.")
-    n_failed = sum(1 for r in rows if r.get("status", "ok") not in ("ok", "done", "complete", ""))
-    page.p(f"{len(rows)} cases" + (f", {n_failed} failed" if n_failed else "") +
-           (f"; varied: {', '.join(params)}" if params else "") + ".")
+    meta, rows = load_sweep(d, tolerant)
+    cases = meta.get("cases", [])
+    params = [p for p in meta.get("parameters", []) if isinstance(p, str)]
+    classes = meta.get("classes") or sorted({k for c in cases for k in (c.get("classes") or {})})
+    points = meta.get("points") or sorted({k for c in cases for k in (c.get("bridge") or {})})
+    facts = []
+    if meta.get("name"):
+        facts.append(f"{meta['name']}")
+    if meta.get("study"):
+        facts.append(f"base study `{meta['study']}`")
+    if meta.get("sweep"):
+        facts.append(f"sweep file `{meta['sweep']}`")
+    n_failed = sum(1 for c in cases if c.get("status") == "failed")
+    facts.append(f"{len(cases)} cases" + (f", {n_failed} failed" if n_failed else ""))
+    if params:
+        facts.append("varied: " + ", ".join(f"`{p}`" for p in params))
+    page.p("; ".join(facts) + ".")
     page.h(2, "Cases", "cases")
-    if rows:
-        head = list(rows[0].keys())
-        page.table(head, [[r.get(h, "") for h in head] for r in rows], caption="sweep.csv")
-    else:
-        page.p("sweep.csv has no case.", "note")
-    av, peaks = result_columns(rows)
-    page.h(2, "Against each varied parameter", "trends")
-    if not params:
-        page.p("No varied parameter found in sweep.json or sweep.csv.", "note")
-    for i, prm in enumerate(params):
-        page.h(3, prm)
-        for conv, conv_label in CONVENTIONS:
-            cols = sorted(k for k in av if k[1] == conv and k[2] == "mean")
-            if cols:
-                name = f"sweep_av_{conv}_{i + 1}.png"
-                fig_against(rows, prm, [av[k] for k in cols], [k[0] for k in cols], "mean a_v [m/s²]",
-                            f"mean a_v per class against {prm} ({conv_label}); dots: cases, line: their mean",
-                            figs.path(name))
-                page.img(figs.add(name, f"Mean a_v per vehicle class against {prm}, {conv_label}."), "")
-        if peaks:
-            groups = {}
-            for k in peaks:
-                unit = k.rsplit("_", 1)[-1]
-                groups.setdefault(unit, []).append(k)
-            for unit, cols in sorted(groups.items()):
-                name = f"sweep_bridge_{i + 1}_{unit}.png"
-                fig_against(rows, prm, cols, cols, f"peak [{unit}]", f"bridge peaks against {prm}",
-                            figs.path(name))
-                page.img(figs.add(name, f"Bridge peaks ({unit}) against {prm}."), "")
-    # every image block above carries an empty caption: give them their figure caption
-    page.blocks = [("img", (b[1][0], dict(figs.items).get(b[1][0], ""))) if b[0] == "img" else b for b in page.blocks]
+    head = ["Case", "status"] + params + ["seed"]
+    for p in points:
+        head += [f"{p} max |w| [cm]", f"{p} max |a_w| [m/s²]"]
+    for cl in classes:
+        head += [f"{cl} n", f"{cl} a_v ISO", f"{cl} a_v paper"]
+    head.append("wall [s]")
+    trows = []
+    for c in cases:
+        anchor = "case-" + re.sub(r"[^A-Za-z0-9_.+-]", "-", str(c.get("case", "")))
+        r = [f"{c.get('case', '?')}", str(c.get("status", "?"))]
+        r += [str(c.get("parameters", {}).get(p, "")) for p in params] + [str(c.get("seed", ""))]
+        for p in points:
+            w = case_value(c, f"bridge.{p}.max_abs_w_m")
+            r += [fmt(100 * w, 2) if w is not None else "-", fmt(case_value(c, f"bridge.{p}.max_abs_aw_ms2"), 4)]
+        for cl in classes:
+            n = case_value(c, f"classes.{cl}.crossings")
+            r += [str(int(n)) if n is not None else "-", fmt(case_value(c, f"classes.{cl}.iso.mean.3")),
+                  fmt(case_value(c, f"classes.{cl}.paper.mean.3"))]
+        r.append(fmt(num(c.get("wall_s")), 1))
+        trows.append(r)
+        _ = anchor
+    page.table(head, trows, caption="The cases (a_v: mean over the class's complete crossings, m/s²; every column "
+                                    "of every case in sweep.csv)")
+    for c in cases:
+        if c.get("status") == "failed":
+            page.p(f"Case {c.get('case')} failed (exit {c.get('exit')}): {c.get('error') or 'no message'} — see "
+                   f"`cases/{c.get('case')}.log`.", "note")
+    if rows and len(rows) != len(cases):
+        page.p(f"sweep.csv has {len(rows)} rows, sweep.json {len(cases)} cases.", "note")
+    # the paper's Tables 6-8: a case per row group, a convention per row
+    page.h(2, "Ride comfort per case (the paper's Tables 6–8)", "comfort")
+    for cl in classes:
+        trows = []
+        for c in cases:
+            e = (c.get("classes") or {}).get(cl)
+            if not e:
+                continue
+            label = ", ".join(f"{p} = {c.get('parameters', {}).get(p, '')}" for p in params) or str(c.get("case"))
+            if len({x.get("seed") for x in cases}) > 1:
+                label += f", seed {c.get('seed')}"
+            for k, (conv, conv_label) in enumerate(CONVENTIONS):
+                m = (e.get(conv) or {}).get("mean") or [None] * 4
+                trows.append([f"{label} (n = {e.get('crossings', 0)})" if k == 0 else "", conv_label] +
+                             [fmt(num(x)) for x in m] + [(e.get(conv) or {}).get("band_of_mean") or
+                                                        bands_text(num(m[3]))])
+        if trows:
+            page.table(["Case", "Convention", "a_x", "a_y", "a_z", "a_v", "Comfort or discomfort"], trows,
+                       caption=f"{cl}: mean over the complete crossings (m/s²)")
+    sweep_trends(meta, cases, figs, page)
     page.h(2, "Each case", "each-case")
     final = args.final or args.out
-    for k, r in enumerate(rows):
-        cid = r.get(case_col, str(k + 1)) if case_col else str(k + 1)
-        cdir = os.path.join(d, "cases", cid)
-        anchor = "case-" + re.sub(r"[^A-Za-z0-9_-]", "_", cid)
-        page.h(3, f"Case {cid}" + ("" if not params else ": " + ", ".join(f"{p} = {r.get(p, '')}" for p in params)),
-               anchor)
-        if not os.path.isdir(cdir):
-            page.p(f"No folder cases/{cid}: " + (r.get("error") or r.get("status") or "not run") + ".", "note")
-            continue
-        if not os.path.exists(os.path.join(cdir, "summary.json")):
-            page.p(f"cases/{cid} holds no summary.json (the case did not complete"
-                   + (f": {r['error']}" if r.get("error") else "") + ").", "note")
+    for c in cases:
+        cid = str(c.get("case", "?"))
+        cdir = os.path.join(d, c.get("dir") or f"cases/{cid}")
+        anchor = "case-" + re.sub(r"[^A-Za-z0-9_.+-]", "-", cid)
+        vals = ", ".join(f"{p} = {c.get('parameters', {}).get(p, '')}" for p in params)
+        page.h(3, f"Case {cid}" + (f": {vals}" if vals else "") +
+               (f", seed {c.get('seed')}" if c.get("seed") is not None else ""), anchor)
+        if c.get("status") not in ("ok", "resumed"):
+            page.p(f"Status {c.get('status')}: {c.get('error') or 'no results'}.", "note")
             continue
         try:
             rr = load_run(cdir, tolerant=True)
         except BadInput as e:
-            page.p(f"cases/{cid} cannot be read: {e}", "note")
+            page.p(f"{c.get('dir')} cannot be read: {e}", "note")
+            continue
+        if not rr["summary"]:
+            page.p(f"{c.get('dir')} holds no summary.json.", "note")
             continue
         run_page(rr, args, figs, page, level=4, full=False)
-        rel = os.path.relpath(cdir, os.path.abspath(final))
-        page.link(f"cases/{cid}", rel, f"— its files; `btwsim report {os.path.join(d, 'cases', cid)}` draws its "
-                                       "full report.")
+        rel = os.path.relpath(os.path.abspath(cdir), os.path.abspath(final))
+        page.link(f"{c.get('dir')}/", rel, f"— its files; `btwsim report {cdir}` makes its full report.")
     return meta, rows
+
+
+def sweep_provenance(page, d, meta, args):
+    prov, _ = read_provenance(os.path.join(d, "sweep.csv"))
+    rows = [["btwsim version of the sweep", meta.get("btwsim") or prov.get("version", "?")],
+            ["sweep file", meta.get("sweep") or prov.get("sweep", "?")],
+            ["base study", meta.get("study") or prov.get("study", "?")]]
+    for k, v in prov.items():
+        if k not in ("version", "sweep", "study", "command"):
+            rows.append([k, str(v)])
+    for name in ("sweep.csv", "SWEEP"):
+        p = os.path.join(d, name)
+        if os.path.exists(p):
+            t = datetime.datetime.fromtimestamp(os.path.getmtime(p)).astimezone().isoformat(timespec="seconds")
+            rows.append([f"date of {name}", t + " (its file time)"])
+    rows.append(["host of the sweep", "not recorded in the sweep's files"])
+    rows.append(["report made", datetime.datetime.now().astimezone().isoformat(timespec="seconds") +
+                 f" on {platform.node() or '?'} by btwsim report {args.btwsim or '?'}"])
+    rows.append(["folder", os.path.abspath(d)])
+    page.table(["", "value"], rows, caption="Provenance")
+    path = meta.get("sweep")
+    if isinstance(path, str) and os.path.isfile(path):
+        try:
+            with open(path, encoding="utf-8", errors="replace") as f:
+                text = f.read()
+            page.h(3, f"The sweep file (as it is now: {path})")
+            page.pre(text.rstrip("\n"), "xml")
+        except OSError:
+            pass
+    page.p("Each case's own configuration (its study as run, with the case's assignments and seed) is in its "
+           "folder's PROVENANCE.", "note")
 
 
 # ---- main ---------------------------------------------------------------------
@@ -884,7 +979,7 @@ def main():
     tolerant = a.state != "complete"
     page = Page()
     figs = Figures(a.out)
-    banner = banner_text(a.state, a.reason, a.dir)
+    banner = banner_text(a.state, a.reason, a.dir, a.kind)
     if a.kind == "run":
         r = load_run(a.dir, tolerant)
         name = (r["summary"] or {}).get("name") or os.path.basename(os.path.normpath(a.dir))
@@ -893,18 +988,10 @@ def main():
         page.h(2, "Configuration and provenance", "provenance")
         provenance_section(page, r, a)
     else:
-        title = f"btwsim sweep: {os.path.basename(os.path.normpath(a.dir))}"
         meta, rows = sweep_page(a.dir, a, figs, page, tolerant)
+        title = f"btwsim sweep: {meta.get('name') or os.path.basename(os.path.normpath(a.dir))}"
         page.h(2, "Configuration and provenance", "provenance")
-        prov, config = read_provenance(os.path.join(a.dir, "PROVENANCE"))
-        r = {"dir": a.dir, "prov": prov, "config": config, "summary": {}}
-        provenance_section(page, r, a, include_config=False)
-        spec = meta.get("sweep_file") or meta.get("sweep")
-        if config:
-            page.h(3, "The sweep file as run (from PROVENANCE)")
-            page.pre(config, "xml")
-        elif isinstance(spec, str):
-            page.pre(spec, "xml")
+        sweep_provenance(page, a.dir, meta, a)
     if banner:
         title = "INCOMPLETE — " + title
     for name in sorted(os.listdir(a.out)):

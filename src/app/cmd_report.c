@@ -10,11 +10,12 @@
  * files in the MANIFEST before it creates them).
  *
  * Invariants:
- *  - DIR is only read.  It must be a btwsim output folder (a MANIFEST with
- *    btwsim's signature line, a PROVENANCE) of `run` or `sweep` with the
- *    files the page is made of; a DIR.partial, or a folder with FAILED, only
- *    with --partial, and the page then says INCOMPLETE.  Anything else: one
- *    line, exit 2, nothing written.
+ *  - DIR is only read.  It must be a `btwsim run` output folder (a MANIFEST
+ *    with btwsim's signature line, a PROVENANCE naming `run`, summary.json,
+ *    crossings.csv) or a `btwsim sweep` folder (its SWEEP marker, sweep.csv,
+ *    sweep.json: docs/sweep.md); a DIR.partial, a folder with FAILED, or a
+ *    sweep without its tables only with --partial, and the page then says
+ *    INCOMPLETE.  Anything else: one line, exit 2, nothing written.
  *  - OUT (default DIR/report) is never DIR, never a folder above DIR, and
  *    never an existing btwsim folder of another command (a run or sweep, a
  *    case of a sweep): only a new folder or an earlier report is replaced.
@@ -40,7 +41,8 @@
 extern char **environ;
 
 #define PYTHON "/usr/bin/python3"
-#define SIGNATURE_PREFIX "# btwsim output folder v"
+#define SIGNATURE_PREFIX "# btwsim output folder v" /* io's MANIFEST signature, any version */
+#define SWEEP_SIGNATURE "btwsim sweep folder"        /* the first line of a sweep's SWEEP marker */
 #define MAX_STAGED 256
 #define ERR_CAP 8192 /* > the read chunk */
 
@@ -102,10 +104,11 @@ static int is_btwsim_folder(const char *dir) {
          !strncmp(line, SIGNATURE_PREFIX, strlen(SIGNATURE_PREFIX));
 }
 
-/* 1 when a running btwsim holds the lock on dir/MANIFEST (io's outdir). */
-static int being_written(const char *dir) {
+/* 1 when a running btwsim holds the lock on dir/name: a run's MANIFEST
+ * (io's outdir), a sweep's SWEEP. */
+static int being_written(const char *dir, const char *name) {
   char p[PATH_MAX];
-  if (snprintf(p, sizeof p, "%s/MANIFEST", dir) >= (int)sizeof p) return 0;
+  if (snprintf(p, sizeof p, "%s/%s", dir, name) >= (int)sizeof p) return 0;
   int fd = open(p, O_RDONLY | O_CLOEXEC);
   if (fd < 0) return 0;
   int busy = flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
@@ -116,6 +119,27 @@ static int being_written(const char *dir) {
 static int ends_with(const char *s, const char *suffix) {
   size_t n = strlen(s), k = strlen(suffix);
   return n >= k && !strcmp(s + n - k, suffix);
+}
+
+/* 1 when `dir` holds btwsim sweep's marker: SWEEP, first line the
+ * signature (docs/sweep.md). */
+static int is_sweep_folder(const char *dir) {
+  char line[64];
+  return first_line(dir, "SWEEP", line, sizeof line) == 0 && !strcmp(line, SWEEP_SIGNATURE);
+}
+
+/* Incomplete: without --partial the error, else the state for the page. */
+static int incomplete(report_job *j, int partial_ok, int running, const char *why) {
+  if (!partial_ok) {
+    char safe[600];
+    return btw_fail(j->ctx, BTW_EINVAL,
+                    "'%s' is not a complete btwsim output (%s%s%s): give --partial to report what it holds "
+                    "(the page then says INCOMPLETE)", j->dir, running ? "btwsim is still writing it" : why,
+                    j->reason[0] && !running ? "; FAILED says: " : "",
+                    j->reason[0] && !running ? btw_text_escape(safe, sizeof safe, j->reason) : "");
+  }
+  j->state = running ? "running" : "partial";
+  return 0;
 }
 
 /* DIR must be a complete btwsim output of run or sweep (see the top). */
@@ -134,41 +158,35 @@ static int check_input(report_job *j, int partial_ok) {
   }
   if (!S_ISDIR(st.st_mode))
     return btw_fail(ctx, BTW_EINVAL, "'%s' is not a folder: expected the output folder of btwsim run or sweep", d);
+  j->state = "complete";
+  if (is_sweep_folder(d)) { /* complete once both tables are written (docs/sweep.md) */
+    j->kind = "sweep";
+    if (!is_file(d, "sweep.csv") || !is_file(d, "sweep.json"))
+      return incomplete(j, partial_ok, being_written(d, "SWEEP"), "the sweep has not finished: no sweep.csv");
+    return 0;
+  }
   if (!is_btwsim_folder(d))
-    return btw_fail(ctx, BTW_EINVAL, "'%s' is not a btwsim output folder (no btwsim MANIFEST in it): expected the "
-                                     "output folder of btwsim run or sweep", d);
+    return btw_fail(ctx, BTW_EINVAL, "'%s' is not a btwsim output folder (no btwsim MANIFEST or SWEEP marker in "
+                                     "it): expected the output folder of btwsim run or sweep", d);
   char cmd[64];
   if (folder_command(d, cmd, sizeof cmd))
     return btw_fail(ctx, BTW_EINVAL, "'%s' has no readable PROVENANCE naming its command: not a complete btwsim "
                                      "output", d);
-  if (strcmp(cmd, "run") && strcmp(cmd, "sweep"))
+  if (strcmp(cmd, "run"))
     return btw_fail(ctx, BTW_EINVAL, "'%s' is the output of 'btwsim %s': btwsim report reads the outputs of "
                                      "btwsim run and btwsim sweep", d, cmd);
-  j->kind = !strcmp(cmd, "run") ? "run" : "sweep";
-  int failed = is_file(d, "FAILED"), partial_name = ends_with(d, ".partial");
-  j->state = "complete";
-  if (failed || partial_name) {
+  j->kind = "run";
+  int failed = is_file(d, "FAILED");
+  if (failed || ends_with(d, ".partial")) {
     if (failed && first_line(d, "FAILED", j->reason, sizeof j->reason)) j->reason[0] = '\0';
-    int running = being_written(d);
-    if (!partial_ok) {
-      char safe[600];
-      return btw_fail(ctx, BTW_EINVAL,
-                      "'%s' is not a complete btwsim output (%s%s%s): give --partial to report what it holds "
-                      "(the page then says INCOMPLETE)", d,
-                      running ? "a btwsim run is still writing it" : "the run did not finish",
-                      j->reason[0] && !running ? "; FAILED says: " : "",
-                      j->reason[0] && !running ? btw_text_escape(safe, sizeof safe, j->reason) : "");
-    }
-    j->state = running ? "running" : "partial";
-    return 0;
+    return incomplete(j, partial_ok, being_written(d, "MANIFEST"), "the run did not finish");
   }
   /* complete: the files the page is made of are there */
   static const char *const run_files[] = {"summary.json", "crossings.csv", NULL};
-  static const char *const sweep_files[] = {"sweep.json", "sweep.csv", NULL};
-  for (const char *const *f = !strcmp(j->kind, "run") ? run_files : sweep_files; *f; f++)
+  for (const char *const *f = run_files; *f; f++)
     if (!is_file(d, *f))
-      return btw_fail(ctx, BTW_EINVAL, "'%s' is a btwsim %s output without %s: not a complete output of this "
-                                       "btwsim (written by an older one, or changed since)", d, j->kind, *f);
+      return btw_fail(ctx, BTW_EINVAL, "'%s' is a btwsim run output without %s: not a complete output of this "
+                                       "btwsim (written by an older one, or changed since)", d, *f);
   return 0;
 }
 
@@ -188,6 +206,9 @@ static int check_output(report_job *j, const char *out) {
       return btw_fail(ctx, BTW_EINVAL, "output folder '%s' is the folder being reported or holds it: name a new "
                                        "folder with -o (default: DIR/report)", name);
     char cmd[64];
+    if (is_sweep_folder(name))
+      return btw_fail(ctx, BTW_EINVAL, "output folder '%s' is a btwsim sweep folder: btwsim report replaces only "
+                                       "an earlier report; name a new folder with -o", name);
     if (is_btwsim_folder(name) && folder_command(name, cmd, sizeof cmd) == 0 && strcmp(cmd, "report"))
       return btw_fail(ctx, BTW_EINVAL, "output folder '%s' holds the output of 'btwsim %s': btwsim report "
                                        "replaces only an earlier report; name a new folder with -o", name, cmd);
