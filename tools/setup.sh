@@ -12,6 +12,7 @@ packages=(
   python3-scipy                # tools/bench/comfort_numpy.py (the comfort benchmark)
   xvfb xauth                   # a virtual display for the sumo-gui test
   libopenmpi-dev openmpi-bin   # btwsim sweep on MPI (mpirun -np N btwsim sweep ...)
+  chromium                     # tests/cli/report_browser.sh: the report in a real browser (headless)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -454,7 +454,7 @@ int btw_cmd_report(int argc, char **argv) {
     stage = NULL;
     goto done;
   }
-  btw_info(&ctx, "report: drawing the %s%s of %s", j.kind, strcmp(j.state, "complete") ? " (INCOMPLETE)" : "",
+  btw_info(&ctx, "report: drawing the figures of the %s%s in %s", j.kind, strcmp(j.state, "complete") ? " (INCOMPLETE)" : "",
            j.dir);
   int n_png = 0;
   if ((rc = run_tool(&j, out, stage)) || (rc = move_staged(&ctx, od, stage, &n_png))) goto done;
