@@ -274,7 +274,7 @@ def fig_lanes(c, out):
     c = c[c["complete"] == 1]
     classes = sorted(set(c["vtype"].tolist()))
     lanes = sorted(set(int(x) for x in c["lane_in"]))
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
     for ax, (conv, title) in zip(axes, CONVENTIONS):
         data, labels, pos = [], [], []
         for i, cl in enumerate(classes):
@@ -283,7 +283,7 @@ def fig_lanes(c, out):
                 if x.size:
                     data.append(x)
                     pos.append(i * (len(lanes) + 1) + j)
-                    labels.append(f"{cl}\nlane {ln} ({LANES.get(ln, '')})\nn = {x.size}")
+                    labels.append(f"lane {ln} ({LANES.get(ln, '')})\nn = {x.size}")
         for lo, hi, _ in BANDS[:5]:
             ax.axhspan(lo, hi, color=plt.cm.RdYlGn_r(lo / 2.5), alpha=0.10, lw=0)
         bp = ax.boxplot(data, positions=pos, whis=(5, 95), showmeans=True, patch_artist=True, widths=0.7)
@@ -292,6 +292,9 @@ def fig_lanes(c, out):
             patch.set_alpha(0.45)
         ax.set_xticks(pos)
         ax.set_xticklabels(labels, fontsize=7)
+        for i, cl in enumerate(classes):  # the class under its lanes
+            ax.text(i * (len(lanes) + 1) + (len(lanes) - 1) / 2, -0.16, cl, ha="center", va="top", fontsize=9,
+                    transform=matplotlib.transforms.blended_transform_factory(ax.transData, ax.transAxes))
         ax.set_title(title, fontsize=10)
         top = max((float(np.max(x)) for x in data), default=0.7)
         ax.set_ylim(0, max(0.7, 1.1 * top))
