@@ -8,7 +8,8 @@
 bridge   the deck at one output point (bridge.csv), the paper's Figs. 9–13
          layout: vertical and lateral displacement against time, and the
          vertical acceleration; with --compare, every run on the same axes
-         (e.g. rho = 0.07 vs 0.15, U = 2.7 vs 17.6, year 8 vs 13);
+         (e.g. rho = 0.07 vs 0.15, U = 2.7 vs 17.6, year 8 vs 13); plot_bridge(...,
+         full=True) adds the lateral acceleration and the torsion (tools/report.py);
 comfort  the distribution of a_v over the crossings of each vehicle class
          (crossings.csv, complete crossings), ISO and paper conventions side by
          side, with the comfort bands of ISO 2631-1 Annex C shaded;

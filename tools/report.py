@@ -490,25 +490,32 @@ def is_number(v):
     return bool(re.match(r"^(-|[-+]?[0-9][0-9.e+-]*( \(.*\))?)$", str(v))) or str(v) == ""
 
 
+def md_text(text):
+    """Markdown of a plain text: <, > and & as entities outside `code`
+    spans, so a name from the files is never taken for HTML."""
+    parts = str(text).split("`")
+    return "`".join(s if i % 2 else html.escape(s, quote=False) for i, s in enumerate(parts))
+
+
 def md_cell(v):
-    return str(v).replace("|", "\\|").replace("\n", " ")
+    return md_text(v).replace("|", "\\|").replace("\n", " ")
 
 
 def render_md(page, title, banner):
     out = []
     if banner:
-        out += [f"> **{banner}**", ""]
-    out += [f"# {title}", ""]
+        out += [f"> **{md_text(banner)}**", ""]
+    out += [f"# {md_text(title)}", ""]
     for kind, x in page.blocks:
         if kind == "h":
             level, text, anchor = x
-            out += [("#" * level) + " " + text + (f' <a id="{anchor}"></a>' if anchor else ""), ""]
+            out += [("#" * level) + " " + md_text(text) + (f' <a id="{anchor}"></a>' if anchor else ""), ""]
         elif kind == "p":
-            out += [x[0], ""]
+            out += [md_text(x[0]), ""]
         elif kind == "table":
             head, rows, groups, caption = x
             if caption:
-                out += [f"**{caption}**", ""]
+                out += [f"**{md_text(caption)}**", ""]
             if groups:  # Markdown has no column groups: prefix the group to each name
                 names, k = [], 0
                 for g, span in groups:
@@ -524,13 +531,13 @@ def render_md(page, title, banner):
             out.append("")
         elif kind == "img":
             name, caption = x
-            out += [f"![{name}]({name})", "", f"*{caption}*", ""]
+            out += [f"![{name}]({name})", "", f"*{md_text(caption)}*", ""]
         elif kind == "pre":
             fence = "```"
             out += [fence + x[1], x[0], fence, ""]
         elif kind == "link":
             text, href, note = x
-            out += [f"[{text}]({href}) {note}".rstrip(), ""]
+            out += [f"[{md_text(text)}]({href}) {md_text(note)}".rstrip(), ""]
     return "\n".join(out) + "\n"
 
 
@@ -826,8 +833,9 @@ def sweep_trends(meta, cases, figs, page):
         name = f"sweep_av_{i + 1}.png"
         fig.savefig(figs.path(name), dpi=100)
         plt.close(fig)
-        page.img(figs.add(name, f"Mean a_v over the crossings per vehicle class against {prm}: ISO 2631-1 seat "
-                                "surface (left), the paper's convention (right)."), "")
+        cap = (f"Mean a_v over the crossings per vehicle class against {prm}: ISO 2631-1 seat surface (left), the "
+               "paper's convention (right).")
+        page.img(figs.add(name, cap), cap)
         if points:
             fig, axes = plt.subplots(1, len(PEAKS), figsize=(14, 3.6))
             for ax, (key, label) in zip(axes, PEAKS):
@@ -837,9 +845,8 @@ def sweep_trends(meta, cases, figs, page):
             name = f"sweep_bridge_{i + 1}.png"
             fig.savefig(figs.path(name), dpi=100)
             plt.close(fig)
-            page.img(figs.add(name, f"Bridge peaks at the output points against {prm}."), "")
-    captions = dict(figs.items)
-    page.blocks = [("img", (b[1][0], captions.get(b[1][0], b[1][1]))) if b[0] == "img" else b for b in page.blocks]
+            cap = f"Bridge peaks at the output points against {prm}."
+            page.img(figs.add(name, cap), cap)
 
 
 def sweep_page(d, args, figs, page, tolerant):
@@ -869,7 +876,6 @@ def sweep_page(d, args, figs, page, tolerant):
     head.append("wall [s]")
     trows = []
     for c in cases:
-        anchor = "case-" + re.sub(r"[^A-Za-z0-9_.+-]", "-", str(c.get("case", "")))
         r = [f"{c.get('case', '?')}", str(c.get("status", "?"))]
         r += [str(c.get("parameters", {}).get(p, "")) for p in params] + [str(c.get("seed", ""))]
         for p in points:
@@ -881,7 +887,6 @@ def sweep_page(d, args, figs, page, tolerant):
                   fmt(case_value(c, f"classes.{cl}.paper.mean.3"))]
         r.append(fmt(num(c.get("wall_s")), 1))
         trows.append(r)
-        _ = anchor
     page.table(head, trows, caption="The cases (a_v: mean over the class's complete crossings, m/s²; every column "
                                     "of every case in sweep.csv)")
     for c in cases:

@@ -5,7 +5,8 @@
 # --dump-dom shows after --virtual-time-budget; the same page with one image
 # broken must say FAILED (so the check is real).  Also: the page is
 # self-contained (no resource outside it), the Markdown's figures are beside
-# it, the tables and sections are there, a report replaces an earlier one.
+# it, the tables and sections are there, text from the files is escaped, a
+# report replaces an earlier one.
 source "$(dirname "$0")/../cli_lib.sh"
 CHROMIUM=/usr/bin/chromium
 [ -x "$CHROMIUM" ] || die "$CHROMIUM is missing (Debian's chromium: tools/setup.sh installs it)"
@@ -23,7 +24,7 @@ cat > ring.xml <<XML
   </run>
 </btwsim>
 XML
-"$BTW" run ring.xml -o r --quiet --set road.year=13 2> run.err || die "run exited $? ($(cat run.err))"
+"$BTW" run ring.xml -o r --quiet --set road.year=13 --set 'name=ring <i id="inj">&' 2> run.err || die "run exited $? ($(cat run.err))"
 [ -f r/spacetime.csv ] || die "the run wrote no spacetime.csv: $(ls r)"
 "$BTW" report r > rep.txt 2> rep.err || die "report exited $? ($(cat rep.err))"
 cat rep.txt
@@ -72,6 +73,11 @@ check "the seed" grep -q '^| seed | 4 |$' $md
 check "the version" grep -q '^| btwsim version of the run | ' $md
 check "the study as run" grep -q '<run duration="20" settle="5"' $md
 check "complete: no INCOMPLETE" bash -c "! grep -q INCOMPLETE $page"
+# text from the files is text: the run's name (with markup in it) is escaped in both pages
+check "html: the name escaped in the title" grep -q '<title>btwsim run: ring &lt;i id=&quot;inj&quot;&gt;&amp;</title>' $page
+no_injected() { ! grep -q '<i id="inj"' dom.html && grep -q '&lt;i id="inj"&gt;' dom.html; }
+check "chromium: no element made of the name" no_injected
+check "markdown: the name escaped" grep -q '^# btwsim run: ring &lt;i id="inj"&gt;&amp;$' $md
 
 # a second report replaces the first (an earlier report is btwsim's own)
 "$BTW" report r --quiet 2> rep2.err || fail "a second report: $(cat rep2.err)"
