@@ -244,7 +244,7 @@ static int run_tool(report_job *j, const char *out, const char *stage) {
   if (access(tool, R_OK) != 0) {
     int rc = btw_fail(ctx, BTW_EIO, "cannot read '%s' (%s): set BTW_DATA_DIR to btwsim's data folder", tool,
                       strerror(errno));
-    free(tool);
+    btw_free(tool);
     return rc;
   }
   char *argv[] = {PYTHON, tool, "--kind", (char *)j->kind, "--out", (char *)stage, "--final", (char *)out,
@@ -253,12 +253,12 @@ static int run_tool(report_job *j, const char *out, const char *stage) {
   /* the environment, plus no __pycache__ left in the data folder */
   size_t n = 0;
   while (environ && environ[n]) n++;
-  char **env = calloc(n + 2, sizeof *env);
+  char **env = btw_calloc(NULL, n + 2, sizeof *env);
   int fds[2] = {-1, -1}, rc = 0;
   posix_spawn_file_actions_t fa;
   int have_fa = 0;
   if (!env) {
-    free(tool);
+    btw_free(tool);
     return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   }
   env[0] = "PYTHONDONTWRITEBYTECODE=1";
@@ -283,7 +283,7 @@ static int run_tool(report_job *j, const char *out, const char *stage) {
     goto done;
   }
   /* its stderr: the last ERR_CAP bytes are kept */
-  char *err = malloc(ERR_CAP + 1);
+  char *err = btw_malloc(NULL, ERR_CAP + 1);
   size_t len = 0;
   char chunk[4096];
   for (;;) {
@@ -314,13 +314,13 @@ static int run_tool(report_job *j, const char *out, const char *stage) {
   } else {
     rc = btw_fail(ctx, BTW_EIO, "tools/report.py was killed by signal %d", WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   }
-  free(err);
+  btw_free(err);
 done:
   if (have_fa) posix_spawn_file_actions_destroy(&fa);
   if (fds[0] >= 0) close(fds[0]);
   if (fds[1] >= 0) close(fds[1]);
-  free(env);
-  free(tool);
+  btw_free(env);
+  btw_free(tool);
   return rc;
 }
 
@@ -364,7 +364,7 @@ static int move_staged(btw_ctx *ctx, btw_outdir *od, const char *stage, int *n_p
       rc = btw_fail(ctx, BTW_EINTERNAL, "tools/report.py wrote more than %d files", MAX_STAGED);
       break;
     }
-    if (!(names[n] = strdup(e->d_name))) {
+    if (!(names[n] = btw_strdup(NULL, e->d_name))) {
       rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
       break;
     }
@@ -378,9 +378,9 @@ static int move_staged(btw_ctx *ctx, btw_outdir *od, const char *stage, int *n_p
     char *dst = src ? btw_outdir_path_of(ctx, od, names[i]) : NULL;
     rc = (src && dst) ? copy_file(ctx, src, dst) : (ctx->status ? ctx->status : BTW_ENOMEM);
     *n_png += ends_with(names[i], ".png");
-    free(src), free(dst);
+    btw_free(src), btw_free(dst);
   }
-  for (size_t i = 0; i < n; i++) free(names[i]);
+  for (size_t i = 0; i < n; i++) btw_free(names[i]);
   return rc;
 }
 
@@ -426,7 +426,7 @@ int btw_cmd_report(int argc, char **argv) {
                   cli.n_sets ? "--set" : "--seed");
     goto done;
   }
-  if (!(j.dir = strdup(cli.input))) {
+  if (!(j.dir = btw_strdup(NULL, cli.input))) {
     rc = btw_fail(&ctx, BTW_ENOMEM, "out of memory");
     goto done;
   }
@@ -450,7 +450,7 @@ int btw_cmd_report(int argc, char **argv) {
   }
   if (!mkdtemp(stage)) {
     rc = btw_fail(&ctx, BTW_EIO, "cannot create a staging folder '%s': %s", stage, strerror(errno));
-    free(stage);
+    btw_free(stage);
     stage = NULL;
     goto done;
   }
@@ -467,9 +467,9 @@ int btw_cmd_report(int argc, char **argv) {
 done:
   if (od) btw_outdir_abort(od, ctx.message);
   if (stage) remove_stage(stage);
-  free(stage);
-  free(out);
-  free(j.dir);
+  btw_free(stage);
+  btw_free(out);
+  btw_free(j.dir);
   btw_cli_free(&cli);
   return btw_app_report(&ctx, "report");
 }
