@@ -29,6 +29,7 @@
 #include "io.h"
 #include "road.h"
 #include "run.h"
+#include "run_prescribed.h"
 #include "solver.h"
 #include "traffic.h"
 #include "wind.h"
@@ -179,13 +180,13 @@ static int read_run(run_job *j) {
 /* A class: its vType must be in the vType file and carry every dynamic
  * param (a prototype model is built now, so a missing one stops the run
  * before it starts). */
-static int add_class(run_job *j, const char *id, const btw_cfg_node *where, int *index) {
+static int add_class(run_job *j, const btw_config *cfg, const char *id, const btw_cfg_node *where, int *index) {
   for (size_t c = 0; c < j->n_classes; c++)
     if (!strcmp(j->class_vt[c]->id, id)) {
       *index = (int)c;
       return 0;
     }
-  if (j->n_classes == RUN_MAX_CLASSES) return btw_cfg_fail(j->ctx, j->cfg, where, "more than %d vehicle classes", RUN_MAX_CLASSES);
+  if (j->n_classes == RUN_MAX_CLASSES) return btw_cfg_fail(j->ctx, cfg, where, "more than %d vehicle classes", RUN_MAX_CLASSES);
   const btw_vtype *vt = btw_vtype_find(&j->vts, id);
   if (!vt) {
     char have[512] = "";
@@ -193,7 +194,7 @@ static int add_class(run_job *j, const char *id, const btw_cfg_node *where, int 
       size_t l = strlen(have);
       snprintf(have + l, sizeof have - l, "%s%s", i ? ", " : "", j->vts.types[i].id);
     }
-    return btw_cfg_fail(j->ctx, j->cfg, where, "vType '%s' is not in %s (it has: %s)", id, j->vt_file, have);
+    return btw_cfg_fail(j->ctx, cfg, where, "vType '%s' is not in %s (it has: %s)", id, j->vt_file, have);
   }
   btw_vehicle_opts o;
   btw_vehicle_opts_default(&o);
@@ -206,63 +207,19 @@ static int add_class(run_job *j, const char *id, const btw_cfg_node *where, int 
   return 0;
 }
 
-/* One prescribed vehicle from an element of the study (<vehicle vtype lane
- * front depart speed accel>) or of a SUMO route file (<vehicle type
- * departLane departPos depart departSpeed>: numbers only; departPos is taken
- * as the front's road coordinate, i.e. the route's first edge starts the
- * road; the vehicle keeps its departSpeed). */
-static int add_prescribed(run_job *j, const btw_config *cfg, const btw_cfg_node *v, int sumo) {
-  btw_ctx *ctx = j->ctx;
-  btw_prescribed *p = &j->pv[j->n_pv];
-  const char *vt = NULL;
-  long lane = 0;
-  int rc;
-  if ((rc = btw_cfg_string(ctx, cfg, v, sumo ? "type" : "vtype", NULL, &vt)) ||
-      (rc = btw_cfg_long(ctx, cfg, v, sumo ? "departLane" : "lane", 0, 0, BTW_DECK_MAX_LANES - 1, &lane)) ||
-      (rc = btw_cfg_double(ctx, cfg, v, sumo ? "departPos" : "front", sumo ? 0 : NAN, -1e9, 1e9, &p->front_m)) ||
-      (rc = btw_cfg_double(ctx, cfg, v, "depart", 0, 0, 1e7, &p->depart_s)) ||
-      (rc = btw_cfg_double(ctx, cfg, v, sumo ? "departSpeed" : "speed", sumo ? 0 : NAN, 0, 100, &p->speed)))
-    return rc;
-  if (!sumo && (rc = btw_cfg_double(ctx, cfg, v, "accel", 0, -20, 20, &p->accel))) return rc;
-  if (!vt) return btw_cfg_fail(ctx, cfg, v, "has no attribute '%s': expected a vType id", sumo ? "type" : "vtype");
-  if (!isfinite(p->front_m) || !isfinite(p->speed))
-    return btw_cfg_fail(ctx, cfg, v, "needs attributes 'front' and 'speed'");
-  if (lane >= (long)j->bridge->deck.n_lanes)
-    return btw_cfg_fail(ctx, cfg, v, "lane %ld: the deck has %zu lane(s)", lane, j->bridge->deck.n_lanes);
-  if ((rc = add_class(j, vt, v, &j->pv_class[j->n_pv]))) return rc;
-  p->id = (int)j->n_pv;
-  p->lane = (int)lane;
-  p->ref_from_front = j->proto[j->pv_class[j->n_pv]]->ref_from_front;
-  j->n_pv++;
-  return 0;
+/* The class of a prescribed vehicle (run_prescribed.h): messages name the
+ * file the vehicle is in, the study or its route file. */
+static int prescribed_class(void *ud, const char *vtype, const btw_config *cfg, const btw_cfg_node *where,
+                            int *cls, double *ref_from_front) {
+  run_job *j = ud;
+  int rc = add_class(j, cfg, vtype, where, cls);
+  if (!rc) *ref_from_front = j->proto[*cls]->ref_from_front;
+  return rc;
 }
 
 static int read_prescribed(run_job *j) {
-  btw_ctx *ctx = j->ctx;
-  const btw_cfg_node *pr = btw_cfg_child(j->node, "prescribed");
-  int rc;
-  if ((rc = btw_cfg_double(ctx, j->cfg, pr, "deckStart", 0, -1e9, 1e9, &j->deck_start))) return rc;
-  btw_config *routes = NULL;
-  if (btw_cfg_has(pr, "routes")) {
-    char *path = NULL;
-    if ((rc = btw_cfg_file(ctx, j->cfg, pr, "routes", &path))) return rc;
-    rc = btw_config_read_plain(ctx, path, "SUMO route file", &routes);
-    btw_free(path);
-    if (rc) return rc;
-  }
-  size_t n = 0;
-  for (const btw_cfg_node *v = btw_cfg_child(pr, "vehicle"); v; v = btw_cfg_next(v, "vehicle")) n++;
-  const btw_cfg_node *rr = routes ? btw_config_root(routes) : NULL;
-  for (const btw_cfg_node *v = rr ? btw_cfg_child(rr, "vehicle") : NULL; v; v = btw_cfg_next(v, "vehicle")) n++;
-  if (n == 0) rc = btw_cfg_fail(ctx, j->cfg, pr, "names no vehicle (<vehicle> elements or a routes file with some)");
-  if (!rc && (!(j->pv = btw_calloc(ctx, n, sizeof *j->pv)) || !(j->pv_class = btw_calloc(ctx, n, sizeof *j->pv_class))))
-    rc = BTW_ENOMEM;
-  for (const btw_cfg_node *v = btw_cfg_child(pr, "vehicle"); !rc && v; v = btw_cfg_next(v, "vehicle"))
-    rc = add_prescribed(j, j->cfg, v, 0);
-  for (const btw_cfg_node *v = rr ? btw_cfg_child(rr, "vehicle") : NULL; !rc && v; v = btw_cfg_next(v, "vehicle"))
-    rc = add_prescribed(j, routes, v, 1);
-  btw_config_destroy(routes);
-  return rc;
+  return run_prescribed_read(j->ctx, j->cfg, btw_cfg_child(j->node, "prescribed"), j->bridge->deck.n_lanes,
+                             prescribed_class, j, &j->deck_start, &j->pv, &j->pv_class, &j->n_pv);
 }
 
 /* ---- traffic and geometry ------------------------------------------------------ */
@@ -276,7 +233,7 @@ static int setup_sumo(run_job *j) {
   j->space_time = !strcmp(st, "true") || !strcmp(st, "1");
   for (size_t c = 0; c < j->tc.n_classes; c++) {
     int idx;
-    if ((rc = add_class(j, j->tc.class_vtype[c], tr, &idx))) return rc;
+    if ((rc = add_class(j, j->cfg, j->tc.class_vtype[c], tr, &idx))) return rc;
     if (idx != (int)c) return btw_cfg_fail(ctx, j->cfg, tr, "vType '%s' appears twice in <mix>", j->tc.class_vtype[c]);
   }
   double step = 1.0 / j->tc.substeps, ratio = step / j->dt;
