@@ -259,7 +259,8 @@ int btw_modal_import(btw_ctx *ctx, const btw_import_opts *o, btw_modal **out) {
       goto done;
     }
   /* the deck line: rows of (x, node id), by x */
-  deck = btw_malloc(ctx, (tn.rows ? tn.rows : 1) * 2 * sizeof *deck);
+  size_t deck_cap = tn.rows > o->n_deck ? tn.rows : o->n_deck; /* listed ids may repeat */
+  deck = btw_malloc(ctx, (deck_cap ? deck_cap : 1) * 2 * sizeof *deck);
   if (!deck) {
     rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
     goto done;
