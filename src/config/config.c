@@ -14,6 +14,7 @@
 #include <errno.h>
 #include <libgen.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -56,6 +57,7 @@ typedef struct {
   int line, have;
   const xmlNode *node;    /* the element a validity error is about       */
   int doctype_line;       /* > 0: the document has a <!DOCTYPE>          */
+  char generic[256];      /* the first error raised without a context    */
 } xml_errbuf;
 
 static void collect_error(xml_errbuf *b, xmlErrorPtr err) {
@@ -79,6 +81,23 @@ static void collect_structured(void *user, xmlErrorPtr err) { collect_error(user
 static void collect_parser(void *user, xmlErrorPtr err) {
   xmlParserCtxtPtr pc = user;
   collect_error(pc->_private, err);
+}
+
+/* Errors libxml2 raises without a parser context (a failed encoding
+ * conversion, I/O) go to its generic handler, per thread, stderr by
+ * default: parse_file catches them for the call and restores the handler,
+ * so nothing reaches the terminal and no handler outlives the call. */
+static void collect_generic(void *user, const char *fmt, ...) {
+  xml_errbuf *b = user;
+  if (b->generic[0]) return;
+  char raw[256];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(raw, sizeof raw, fmt, ap);
+  va_end(ap);
+  size_t len = strlen(raw);
+  while (len && (raw[len - 1] == '\n' || raw[len - 1] == ' ')) raw[--len] = '\0';
+  btw_quote(b->generic, sizeof b->generic, raw, 160);
 }
 
 /* A <!DOCTYPE> stops the parse before its internal subset is read: no
@@ -119,8 +138,12 @@ static xmlDocPtr parse_file(btw_ctx *ctx, const char *path, const char *what) {
   pc->sax->entityDecl = refuse_entity;
   /* No network, no DTD loading, no entity substitution (no NOENT, DTDLOAD,
    * DTDATTR): a document is read as it stands. */
+  xmlGenericErrorFunc old_handler = xmlGenericError;
+  void *old_data = xmlGenericErrorContext;
+  xmlSetGenericErrorFunc(&eb, collect_generic);
   xmlDocPtr doc = xmlCtxtReadFile(pc, path, NULL, XML_PARSE_NONET | XML_PARSE_NOBLANKS);
   xmlFreeParserCtxt(pc);
+  xmlSetGenericErrorFunc(old_data, old_handler);
   if (eb.doctype_line) {
     if (doc) xmlFreeDoc(doc);
     btw_fail(ctx, BTW_EINVAL,
@@ -133,7 +156,7 @@ static xmlDocPtr parse_file(btw_ctx *ctx, const char *path, const char *what) {
   if (!doc || !xmlDocGetRootElement(doc)) {
     if (doc) xmlFreeDoc(doc);
     btw_fail(ctx, BTW_EINVAL, "%s:%d: malformed %s (%s)", path, eb.have ? eb.line : 1, what,
-             eb.have ? eb.what : "empty document");
+             eb.generic[0] ? eb.generic : eb.have ? eb.what : "empty document");
     return NULL;
   }
   return doc;
@@ -347,6 +370,7 @@ void btw_config_destroy(btw_config *cfg) {
   btw_free(cfg);
 }
 
+struct _xmlDoc *btw_config_xml(const btw_config *cfg) { return cfg->doc; }
 const char *btw_config_file(const btw_config *cfg) { return cfg->path; }
 const btw_cfg_node *btw_config_root(const btw_config *cfg) {
   return N(xmlDocGetRootElement(cfg->doc));

@@ -39,6 +39,9 @@ int btw_config_load(btw_ctx *ctx, const char *path, const char *const *overrides
  * `what` names the file in messages ("SUMO network"; NULL: "XML file"). */
 int btw_config_read_plain(btw_ctx *ctx, const char *path, const char *what, btw_config **out);
 void btw_config_destroy(btw_config *cfg);
+/* The parsed document (libxml2's xmlDoc; cfg owns it), for a module that
+ * walks a file read by btw_config_read_plain with libxml2 itself. */
+struct _xmlDoc *btw_config_xml(const btw_config *cfg);
 
 const char *btw_config_file(const btw_config *cfg);
 const btw_cfg_node *btw_config_root(const btw_config *cfg);

@@ -6,8 +6,9 @@
  *    and <trip> (children of the root), as a rate on a departure lane, so
  *    the open boundary can say how many vehicles were asked for.
  * File lists are split on ',' and ';' as SUMO does; relative names are
- * relative to the .sumocfg's folder.  libxml2 reads without network access
- * and without substituting entities.
+ * relative to the .sumocfg's folder.  Read with btw_config_read_plain: no
+ * network, no DTD, no entities (a <!DOCTYPE> is refused), so SUMO is never
+ * handed a file btwsim would refuse.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -27,32 +28,10 @@ void btw_scenario_clear(btw_scenario *sc) {
   memset(sc, 0, sizeof *sc);
 }
 
-static xmlDocPtr read_xml(btw_ctx *ctx, const char *path, const char *what) {
-  struct stat st;
-  if (stat(path, &st) != 0) {
-    btw_fail(ctx, BTW_EINVAL, "%s: cannot open %s: %s", path, what, strerror(errno));
-    return NULL;
-  }
-  xmlParserCtxtPtr pc = xmlNewParserCtxt();
-  if (!pc) {
-    btw_fail(ctx, BTW_ENOMEM, "%s: out of memory", path);
-    return NULL;
-  }
-  xmlDocPtr doc = xmlCtxtReadFile(pc, path, NULL, XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
-  if (!doc || !xmlDocGetRootElement(doc)) {
-    const xmlError *e = xmlCtxtGetLastError(pc);
-    char msg[256] = "empty document";
-    if (e && e->message) {
-      snprintf(msg, sizeof msg, "%s", e->message);
-      size_t n = strlen(msg);
-      while (n && (msg[n - 1] == '\n' || msg[n - 1] == ' ')) msg[--n] = '\0';
-    }
-    btw_fail(ctx, BTW_EINVAL, "%s:%d: malformed %s (%s)", path, e && e->line ? e->line : 1, what, msg);
-    if (doc) xmlFreeDoc(doc);
-    doc = NULL;
-  }
-  xmlFreeParserCtxt(pc);
-  return doc;
+/* The safe parse of every XML btwsim reads (config.h: no DTD, no
+ * entities, no network; messages like the study's). */
+static xmlDocPtr read_xml(btw_ctx *ctx, const char *path, const char *what, btw_config **cfg) {
+  return btw_config_read_plain(ctx, path, what, cfg) ? NULL : btw_config_xml(*cfg);
 }
 
 /* An attribute as a btw_malloc'ed string, NULL when absent; out of memory
@@ -105,7 +84,8 @@ static int depart_lane(btw_ctx *ctx, int *rc, xmlNode *n) {
 
 /* The demand of one route or additional file. */
 static int read_demand(btw_ctx *ctx, const char *path, btw_scenario *sc) {
-  xmlDocPtr doc = read_xml(ctx, path, "SUMO route file");
+  btw_config *cfg = NULL;
+  xmlDocPtr doc = read_xml(ctx, path, "SUMO route file", &cfg);
   if (!doc) return ctx->status;
   int rc = 0;
   for (xmlNode *n = xmlDocGetRootElement(doc)->children; n && !rc; n = n->next) {
@@ -145,7 +125,7 @@ static int read_demand(btw_ctx *ctx, const char *path, btw_scenario *sc) {
       if (!rc) rc = add_flow(ctx, sc, &f);
     }
   }
-  xmlFreeDoc(doc);
+  btw_config_destroy(cfg);
   return rc;
 }
 
@@ -181,7 +161,8 @@ static int option_files(btw_ctx *ctx, const char *sumocfg, xmlNode *opt, int dem
 
 int btw_scenario_read(btw_ctx *ctx, const char *sumocfg, int with_demand, btw_scenario *sc) {
   memset(sc, 0, sizeof *sc);
-  xmlDocPtr doc = read_xml(ctx, sumocfg, "SUMO configuration");
+  btw_config *cfg = NULL;
+  xmlDocPtr doc = read_xml(ctx, sumocfg, "SUMO configuration", &cfg);
   if (!doc) return ctx->status;
   /* SUMO's option names and their one-letter synonyms */
   static const struct {
@@ -199,7 +180,7 @@ int btw_scenario_read(btw_ctx *ctx, const char *sumocfg, int with_demand, btw_sc
           rc = option_files(ctx, sumocfg, o, with_demand && files[k].demand, sc);
     }
   }
-  xmlFreeDoc(doc);
+  btw_config_destroy(cfg);
   if (rc) btw_scenario_clear(sc);
   return rc;
 }
