@@ -32,6 +32,18 @@ if(BTW_UBSAN)
   add_link_options(-fsanitize=undefined,float-cast-overflow)
 endif()
 
+# libFuzzer targets (tests/fuzz, docs/fuzzing.md; tools/fuzz.sh): clang
+# only; every library is instrumented for coverage, with ASan and UBSan.
+option(BTW_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(BTW_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BTW_FUZZ needs clang: CC=clang CXX=clang++ cmake -DBTW_FUZZ=ON (tools/fuzz.sh does it)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
+                      -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+
 include(cmake/Dependencies.cmake)
 
 # Where the program finds its shipped data (XSD, vtypes, scenarios): the

@@ -26,3 +26,6 @@ foreach(t ${cli_tests})
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(cli_${tname} PROPERTIES LABELS cli TIMEOUT 600)
 endforeach()
+
+# the fuzz targets' corpus replays (and, with BTW_FUZZ, the fuzzers)
+add_subdirectory(fuzz)

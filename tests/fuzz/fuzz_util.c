@@ -1,0 +1,106 @@
+/* fuzz_util.c — the private folder, quiet contexts and input splitting of
+ * the fuzz targets (fuzz_util.h).  The folder is the one piece of process
+ * state here: made on first use, emptied and removed at exit. */
+#define _POSIX_C_SOURCE 200809L
+#include "fuzz_util.h"
+
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <libxml/xmlerror.h>
+
+#define MAX_NAMES 8
+
+static char dir[512];
+static char paths[MAX_NAMES][600];
+static size_t n_paths;
+static FILE *devnull;
+
+static void cleanup(void) {
+  for (size_t i = 0; i < n_paths; i++) unlink(paths[i]);
+  if (dir[0]) rmdir(dir);
+  if (devnull) fclose(devnull);
+}
+
+const char *fuzz_dir(void) {
+  if (dir[0]) return dir;
+  /* memory, not a disk: a fuzzer rewrites its files thousands of times a
+   * second (on this machine's disk /tmp gave 250 runs/s, /dev/shm 5600) */
+  const char *tmp = getenv("BTW_FUZZ_TMP");
+  struct stat st;
+  if (!tmp || !*tmp) tmp = stat("/dev/shm", &st) == 0 && S_ISDIR(st.st_mode) && !access("/dev/shm", W_OK) ? "/dev/shm" : getenv("TMPDIR");
+  snprintf(dir, sizeof dir, "%s/btwfuzz.XXXXXX", tmp && *tmp ? tmp : "/tmp");
+  if (!mkdtemp(dir)) {
+    perror("fuzz: mkdtemp");
+    abort();
+  }
+  atexit(cleanup);
+  return dir;
+}
+
+/* libxml2 writes an error it raises outside a parser context to stderr,
+ * a second line next to btwsim's message: the parsers must catch them. */
+static void stray_xml_error(void *data, const char *fmt, ...) {
+  (void)data;
+  fprintf(stderr, "fuzz: libxml2 error reached its generic handler (stderr): %s\n", fmt);
+  abort();
+}
+
+void fuzz_ctx(btw_ctx *ctx) {
+  xmlSetGenericErrorFunc(NULL, stray_xml_error);
+  btw_ctx_init(ctx);
+  ctx->verbosity = BTW_QUIET;
+  if (!devnull && !(devnull = fopen("/dev/null", "w"))) abort();
+  ctx->log = devnull;
+}
+
+const char *fuzz_file(const char *name, const void *data, size_t n) {
+  char path[600];
+  snprintf(path, sizeof path, "%s/%s", fuzz_dir(), name);
+  size_t i = 0;
+  while (i < n_paths && strcmp(paths[i], path)) i++;
+  if (i == n_paths) {
+    if (n_paths == MAX_NAMES) abort();
+    snprintf(paths[n_paths++], sizeof paths[0], "%s", path);
+  }
+  int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  if (fd < 0) {
+    perror(path);
+    abort();
+  }
+  const char *p = data;
+  while (n) {
+    ssize_t w = write(fd, p, n);
+    if (w <= 0) {
+      perror(path);
+      abort();
+    }
+    p += w, n -= (size_t)w;
+  }
+  close(fd);
+  return paths[i];
+}
+
+size_t fuzz_split(const uint8_t *data, size_t size, const char *sep, const uint8_t **part,
+                  size_t *len, size_t max) {
+  size_t k = 0, start = 0, ls = strlen(sep);
+  for (size_t i = 0; k + 1 < max && i + ls <= size; i++)
+    if (!memcmp(data + i, sep, ls)) {
+      part[k] = data + start, len[k] = i - start, k++;
+      start = i + ls;
+      i = start - 1;
+    }
+  part[k] = data + start, len[k] = size - start;
+  return k + 1;
+}
+
+void fuzz_check(const btw_ctx *ctx, int rc, const char *what) {
+  if (rc != 0 && !ctx->message[0]) {
+    fprintf(stderr, "fuzz: %s failed (%d) without a message\n", what, rc);
+    abort();
+  }
+}
