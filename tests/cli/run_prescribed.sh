@@ -32,4 +32,8 @@ pass "inline and route-file crossings agree; the run ends with the last vehicle"
 sed 's/departPos="50"/departPos="base"/' crossing.rou.xml > bad.rou.xml
 study 'routes="bad.rou.xml">' > bad.xml
 expect_error "non-numeric departPos" 2 "bad.rou.xml:2: <vehicle> attribute 'departPos' = 'base'" -- "$BTW" run --quiet bad.xml
+# a route-file vehicle of an unknown vType: the message names the route file
+sed 's/type="sedan"/type="tandem"/' crossing.rou.xml > tandem.rou.xml
+study 'routes="tandem.rou.xml">' > tandem.xml
+expect_error "unknown vType in the route file" 2 "tandem.rou.xml:3: <vehicle> vType 'tandem' is not in" -- "$BTW" run --quiet tandem.xml
 finish
