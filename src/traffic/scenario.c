@@ -1,7 +1,8 @@
 /* scenario.c — what btwsim reads of a SUMO scenario itself, before SUMO runs.
  *
  *  - The .sumocfg: its net, route and additional files must exist (a missing
- *    one is bad input, named with the .sumocfg's line, not a SUMO failure).
+ *    one is bad input, named with the .sumocfg's line, not a SUMO failure)
+ *    and parse under btwsim's rules.
  *  - The demand of its route and additional files: every <flow>, <vehicle>
  *    and <trip> (children of the root), as a rate on a departure lane, so
  *    the open boundary can say how many vehicles were asked for.
@@ -82,13 +83,14 @@ static int depart_lane(btw_ctx *ctx, int *rc, xmlNode *n) {
   return lane;
 }
 
-/* The demand of one route or additional file. */
+/* The demand of one route or additional file (sc NULL: only parsed, so
+ * that a file btwsim refuses never reaches SUMO). */
 static int read_demand(btw_ctx *ctx, const char *path, btw_scenario *sc) {
   btw_config *cfg = NULL;
-  xmlDocPtr doc = read_xml(ctx, path, "SUMO route file", &cfg);
+  xmlDocPtr doc = read_xml(ctx, path, sc ? "SUMO route file" : "SUMO input file", &cfg);
   if (!doc) return ctx->status;
   int rc = 0;
-  for (xmlNode *n = xmlDocGetRootElement(doc)->children; n && !rc; n = n->next) {
+  for (xmlNode *n = sc ? xmlDocGetRootElement(doc)->children : NULL; n && !rc; n = n->next) {
     if (n->type != XML_ELEMENT_NODE) continue;
     const char *name = (const char *)n->name;
     btw_scenario_flow f = {.lane = depart_lane(ctx, &rc, n), .begin_s = 0, .end_s = 0, .rate_per_s = 0,
@@ -151,8 +153,8 @@ static int option_files(btw_ctx *ctx, const char *sumocfg, xmlNode *opt, int dem
     if (stat(path, &st) != 0)
       rc = btw_fail(ctx, BTW_EINVAL, "%s:%ld: <%s value='%s'>: cannot open %s: %s", sumocfg,
                     xmlGetLineNo(opt), (const char *)opt->name, w, path, strerror(errno));
-    else if (demand)
-      rc = read_demand(ctx, path, sc);
+    else
+      rc = read_demand(ctx, path, demand ? sc : NULL);
     btw_free(path);
   }
   btw_free(value);
