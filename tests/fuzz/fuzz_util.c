@@ -4,7 +4,10 @@
 #define _POSIX_C_SOURCE 200809L
 #include "fuzz_util.h"
 
+#include <dirent.h>
+#include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +17,11 @@
 #include <libxml/xmlerror.h>
 
 #define MAX_NAMES 8
+
+/* every name a target writes (fuzz_file), to clean a dead run's folder */
+static const char *const file_names[] = {"study.xml", "routes.rou.xml", "bridge.modal", "back.modal",
+                                         "nodes.txt", "modes.txt", "freqs.txt", "vtypes.xml",
+                                         "record.csv"};
 
 static char dir[512];
 static char paths[MAX_NAMES][600];
@@ -33,9 +41,25 @@ const char *fuzz_dir(void) {
   const char *tmp = getenv("BTW_FUZZ_TMP");
   struct stat st;
   if (!tmp || !*tmp) tmp = stat("/dev/shm", &st) == 0 && S_ISDIR(st.st_mode) && !access("/dev/shm", W_OK) ? "/dev/shm" : getenv("TMPDIR");
-  snprintf(dir, sizeof dir, "%s/btwfuzz.XXXXXX", tmp && *tmp ? tmp : "/tmp");
-  if (!mkdtemp(dir)) {
-    perror("fuzz: mkdtemp");
+  if (!tmp || !*tmp) tmp = "/tmp";
+  /* a crash ends the process without atexit: remove what dead runs left */
+  DIR *d = opendir(tmp);
+  for (struct dirent *e; d && (e = readdir(d));) {
+    long pid = 0;
+    char stale[600];
+    if (sscanf(e->d_name, "btwfuzz.%ld", &pid) == 1 && pid > 0 && kill((pid_t)pid, 0) != 0 && errno == ESRCH) {
+      for (size_t i = 0; i < sizeof file_names / sizeof *file_names; i++) {
+        snprintf(stale, sizeof stale, "%s/%s/%s", tmp, e->d_name, file_names[i]);
+        unlink(stale);
+      }
+      snprintf(stale, sizeof stale, "%s/%s", tmp, e->d_name);
+      rmdir(stale);
+    }
+  }
+  if (d) closedir(d);
+  snprintf(dir, sizeof dir, "%s/btwfuzz.%ld", tmp, (long)getpid());
+  if (mkdir(dir, 0700) != 0 && errno != EEXIST) {
+    perror(dir);
     abort();
   }
   atexit(cleanup);
