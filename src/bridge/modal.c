@@ -133,6 +133,11 @@ static int check_spec(btw_ctx *ctx, const btw_modal_spec *s) {
   for (size_t j = 0; j < s->n_nodes; j++) {
     if (!isfinite(s->x[j]))
       return btw_fail(ctx, BTW_EINVAL, "node %zu: x = %g is not a finite number", j + 1, s->x[j]);
+    /* beyond the bounds (no deck, no mass-normalised shape comes near)
+     * interpolation products overflow to inf (found by fuzz_import) */
+    if (fabs(s->x[j]) > BTW_MODAL_X_MAX)
+      return btw_fail(ctx, BTW_EINVAL, "node %zu: x = %g m: expected |x| <= %g m", j + 1, s->x[j],
+                      BTW_MODAL_X_MAX);
     if (j > 0 && !(s->x[j] > s->x[j - 1]))
       return btw_fail(ctx, BTW_EINVAL,
                       "node %zu: x = %.9g m is not greater than the previous node's x = %.9g m: "
@@ -155,10 +160,15 @@ static int check_spec(btw_ctx *ctx, const btw_modal_spec *s) {
   for (int c = 0; c < 6; c++) nc += (s->comps >> c) & 1u;
   size_t total = s->n_nodes * nc * s->n_modes;
   for (size_t i = 0; i < total; i++)
-    if (!isfinite(s->table[i])) {
+    if (!(fabs(s->table[i]) <= BTW_MODAL_VALUE_MAX)) {
       size_t j = i / (nc * s->n_modes), k = i % s->n_modes;
-      return btw_fail(ctx, BTW_EINVAL, "node %zu, mode %zu: mode-shape value is not finite",
-                      j + 1, k + 1);
+      if (!isfinite(s->table[i]))
+        return btw_fail(ctx, BTW_EINVAL, "node %zu, mode %zu: mode-shape value is not finite",
+                        j + 1, k + 1);
+      return btw_fail(ctx, BTW_EINVAL,
+                      "node %zu, mode %zu: mode-shape value %g: expected a magnitude <= %g (SI, "
+                      "mass-normalised)",
+                      j + 1, k + 1, s->table[i], BTW_MODAL_VALUE_MAX);
     }
   return 0;
 }
