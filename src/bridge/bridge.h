@@ -70,7 +70,7 @@ typedef struct btw_modal_spec {
 
 /* Node x and shape values beyond these are refused (no deck and no
  * mass-normalised shape comes near; past them the interpolation overflows). */
-#define BTW_MODAL_X_MAX 1e7      /* m */
+#define BTW_MODAL_X_MAX 1e10     /* m */
 #define BTW_MODAL_VALUE_MAX 1e50 /* SI per sqrt(kg) */
 /* Validate and copy.  Messages name the rule, e.g. "mode 3: frequency -1 Hz:
  * expected > 0".  `what` prefixes them (file name), may be NULL. */
