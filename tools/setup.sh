@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   clang                        # the UBSan build of tools/test.sh --sanitize
+  libclang-rt-dev              # libFuzzer and clang's sanitizer runtimes (tools/fuzz.sh; only Recommended by clang)
   sumo                         # libsumo, libtraci, netconvert, sumo-gui
   libopenblas-dev liblapacke-dev libsuitesparse-dev libarpack2-dev
   libxml2-dev libxml2-utils libfftw3-dev libgsl-dev libcmocka-dev

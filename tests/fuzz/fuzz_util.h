@@ -3,8 +3,9 @@
  * A target is one LLVMFuzzerTestOneInput over one parser.  btwsim's parsers
  * read files, so a target writes the input (or the parts it splits it into)
  * to files in a private folder made once per process and removed at exit,
- * and calls the parser on those paths; the folder is under $BTW_FUZZ_TMP,
- * else /dev/shm (memory), else $TMPDIR or /tmp.  Contexts are quiet and log to
+ * and calls the parser on those paths; the folder, btwfuzz.<pid>, is under
+ * $BTW_FUZZ_TMP, else /dev/shm (memory), else $TMPDIR or /tmp, and folders
+ * of runs that died are removed when the next one starts.  Contexts are quiet and log to
  * /dev/null: a fuzzer runs millions of inputs.
  *
  * Invariants checked by every target (the house rule "one clear line"): a
