@@ -62,7 +62,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         abort();
       }
     }
-    free(pv), free(cls);
+    btw_free(pv), btw_free(cls);
   }
   btw_config_destroy(cfg);
   return 0;

@@ -43,7 +43,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   int rc = btw_config_load(&ctx, path, csets, n_sets, NULL, &cfg);
   fuzz_check(&ctx, rc, "btw_config_load");
   if (!rc) {
-    free(btw_config_dump(cfg));
+    btw_free(btw_config_dump(&ctx, cfg));
     const btw_cfg_node *root = btw_config_root(cfg);
     btw_traffic_config tc;
     rc = btw_traffic_config_read(&ctx, cfg, btw_cfg_child(root, "traffic"), &tc);
