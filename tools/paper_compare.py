@@ -120,6 +120,11 @@ def peak_table(by, out):
         out[-1] += f" {fmt(*w, 1)} | {fmt(*v, 1)} | {fmt(*th, 2)} | {fmt(*aw, 3)} | {len(cases)} |"
 
 
+def up(a, b):
+    """b exceeds a by more than 5 % (less is within one realisation's spread)."""
+    return b > 1.05 * a
+
+
 def trends(by, out):
     def w(k):
         return peak(by.get(k, []), "max_abs_w_m")[0]
@@ -130,26 +135,26 @@ def trends(by, out):
     base = ("0.07", "0.05", "17.6", "8", "present")
     checks = [
         ("§4.4, conclusion (2): mid-span displacement grows with occupancy (0.07 → 0.15 → 0.30)",
-         [w(base), w(("0.15",) + base[1:]), w(("0.3",) + base[1:])], lambda x: x[0] < x[1] < x[2], "cm", 100),
+         [w(base), w(("0.15",) + base[1:]), w(("0.3",) + base[1:])], lambda x: up(x[0], x[1]) and up(x[1], x[2]), "cm", 100),
         ("§4.3, conclusion (1): the next-nearest neighbour lowers the peaks (λ₂ = 0 vs 0.05, at ρ = 0.07 and 0.15)",
          [w(("0.07", "0") + base[2:]), w(base), w(("0.15", "0") + base[2:]), w(("0.15",) + base[1:])],
-         lambda x: x[0] > x[1] and x[2] > x[3], "cm", 100),
+         lambda x: up(x[1], x[0]) and up(x[3], x[2]), "cm", 100),
         ("§4.5, conclusion (2): displacement grows with wind speed (U = 2.7 → 17.6 m/s)",
-         [w(("0.07", "0.05", "2.7", "8", "present")), w(base)], lambda x: x[0] < x[1], "cm", 100),
+         [w(("0.07", "0.05", "2.7", "8", "present")), w(base)], lambda x: up(x[0], x[1]), "cm", 100),
         ("§4.6, conclusion (3): displacement grows with the years (8 → 13)",
-         [w(base), w(("0.07", "0.05", "17.6", "13", "present"))], lambda x: x[0] < x[1], "cm", 100),
+         [w(base), w(("0.07", "0.05", "17.6", "13", "present"))], lambda x: up(x[0], x[1]), "cm", 100),
         ("§4.7: the vehicle model barely changes the bridge (present vs simplified, within 5 %)",
          [w(base), w(base[:4] + ("simplified",))], lambda x: abs(x[0] - x[1]) <= 0.05 * x[0], "cm", 100),
         ("Tables 6-8: the driver's a_v grows with occupancy, wind speed and years (present model)",
          [av(base), av(("0.15",) + base[1:]), av(("0.07", "0.05", "2.7", "8", "present")),
           av(("0.07", "0.05", "17.6", "13", "present"))],
-         lambda x: x[1] > x[0] and x[2] < x[0] and x[3] > x[0], "m/s²", 1),
+         lambda x: up(x[0], x[1]) and up(x[2], x[0]) and up(x[0], x[3]), "m/s²", 1),
         ("§4.8: the simplified model overstates discomfort (a_v simplified > present in every pair)",
          [v for k in (base, ("0.15",) + base[1:], ("0.07", "0.05", "2.7", "8", "present"),
                       ("0.07", "0.05", "17.6", "13", "present")) for v in (av(k), av(k[:4] + ("simplified",)))],
-         lambda x: all(x[i + 1] > x[i] for i in range(0, len(x), 2)), "m/s²", 1),
+         lambda x: all(up(x[i], x[i + 1]) for i in range(0, len(x), 2)), "m/s²", 1),
     ]
-    out.append("| trend in the paper | btwsim's figures (mean over seeds) | reproduced |")
+    out.append("| trend in the paper | btwsim's figures (mean over seeds) | reproduced (a change of more than 5 %) |")
     out.append("|---|---|---|")
     for text, vals, ok, unit, scale in checks:
         if any(v is None for v in vals):
