@@ -1,0 +1,3 @@
+#!/bin/bash
+# The input errors of `btwsim ride` in tests/cli/errors.tsv (see errors.sh).
+exec bash "$(dirname "$0")/errors.sh" "$1" "$2" ride

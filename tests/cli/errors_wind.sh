@@ -1,0 +1,3 @@
+#!/bin/bash
+# The input errors of `btwsim wind` in tests/cli/errors.tsv (see errors.sh).
+exec bash "$(dirname "$0")/errors.sh" "$1" "$2" wind
