@@ -7,10 +7,13 @@
  * fundamental.csv (flow and mean speed against density, per lane and total).
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <libgen.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "app.h"
 #include "io.h"
@@ -297,6 +300,15 @@ int btw_cmd_traffic(int argc, char **argv) {
   job.tc.use_traci = traci || gui;
   job.tc.verbose = ctx.verbosity >= BTW_VERBOSE;
   if (collisions && !(job.tc.collision_output = btw_strdup(&ctx, collisions)) && !rc) rc = ctx.status;
+  if (!rc && collisions) { /* SUMO would refuse it only after loading, as a SUMO failure (exit 1) */
+    char *dir = btw_strdup(&ctx, collisions);
+    const char *d = dir ? dirname(dir) : NULL;
+    if (!dir) rc = ctx.status;
+    else if (access(d, W_OK | X_OK))
+      rc = btw_fail(&ctx, BTW_EINVAL, "--collision-output '%s': cannot write in '%s': %s", collisions, d,
+                    strerror(errno));
+    free(dir);
+  }
   if (!rc && !(outdir = btw_app_output_dir(&ctx, &cli))) rc = ctx.status;
   if (!rc) {
     dump = btw_config_dump(&ctx, job.cfg);

@@ -785,7 +785,12 @@ int btw_sumo_open(btw_ctx *ctx, const btw_sumo_options *opt, btw_sumo **out) {
     } catch (...) {
     }
     delete s;
-    return btw_fail(ctx, BTW_ESUMO, "SUMO could not load '%s': %s", opt->sumocfg, why.c_str());
+    // "Error: " is SUMO's own word for what it refuses in the files and
+    // options it was given (an unknown option, a broken network, a route
+    // with an unknown vType): the user's scenario, so bad input (exit 2);
+    // anything else (no display for sumo-gui, no sumo) is a run failure.
+    int code = why.find("Error: ") != std::string::npos ? BTW_EINVAL : BTW_ESUMO;
+    return btw_fail(ctx, code, "SUMO could not load '%s': %s", opt->sumocfg, why.c_str());
   }
   *out = s;
   return 0;

@@ -8,7 +8,9 @@
  * Vehicles are addressed by small integer slots, not strings: the C++ side
  * keeps the id <-> slot map, and btw_sumo_poll() fills C arrays with the state
  * of every vehicle in one call per step.  Every libsumo::TraCIException
- * becomes BTW_ESUMO with SUMO's message in the context.
+ * becomes BTW_ESUMO with SUMO's message in the context; only a load that
+ * SUMO refuses with its own "Error: " (the scenario's files or options) is
+ * BTW_EINVAL, bad input.
  *
  * libtraci (use_traci): btwsim starts `sumo`/`sumo-gui` from PATH itself,
  * with fork/execve and an argument vector (no shell), on a listening socket

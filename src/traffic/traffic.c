@@ -121,6 +121,11 @@ int btw_traffic_config_read(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_n
   if (!rc) rc = split_words(ctx, route, &tc->route_edges, &tc->n_route_edges);
   if (!rc && tc->n_route_edges == 0)
     rc = btw_cfg_fail(ctx, cfg, tr, "attribute 'route' = '%s': expected the road's edge ids in driving order", route);
+  for (size_t i = 0; !rc && i < tc->n_route_edges; i++)
+    for (size_t k = 0; !rc && k < i; k++)
+      if (!strcmp(tc->route_edges[i], tc->route_edges[k]))
+        rc = btw_cfg_fail(ctx, cfg, tr, "attribute 'route' = '%s': edge '%s' appears twice: expected each edge once, in driving order",
+                          route, tc->route_edges[i]);
   static const char *const boundaries[] = {"periodic", "open", NULL};
   if (!rc) rc = btw_cfg_enum(ctx, cfg, tr, "boundary", boundaries, BTW_BOUNDARY_PERIODIC, &tc->boundary);
   if (!rc) rc = btw_cfg_double(ctx, cfg, tr, "occupancy", 0.15, -1e300, 1e300, &tc->occupancy);
@@ -134,6 +139,9 @@ int btw_traffic_config_read(btw_ctx *ctx, const btw_config *cfg, const btw_cfg_n
   long sub = 1;
   if (!rc) rc = btw_cfg_long(ctx, cfg, tr, "substeps", 1, 1, 1000, &sub);
   tc->substeps = (int)sub;
+  if (!rc && tc->boundary == BTW_BOUNDARY_OPEN && tc->substeps != 1)
+    rc = btw_cfg_fail(ctx, cfg, tr, "attribute 'substeps' = '%d': the open boundary runs SUMO at the rule's 1 s step "
+                      "(substeps 1)", tc->substeps);
   if (rc) return rc;
   /* the scenario's files, before any output folder exists */
   btw_scenario sc;

@@ -23,12 +23,12 @@ check "hostile paths: SUMO wrote the collision output under its literal name" te
 "$BTW" traffic "$d/study.xml" -o libsumo --quiet --set traffic.steps=40 --set traffic.warmup=10 >/dev/null
 check "hostile paths: --traci equals libsumo" cmp -s <(grep -v '^#' traci/spacetime.csv) <(grep -v '^#' libsumo/spacetime.csv)
 
-# SUMO refuses the scenario: its own message, exit 1, never SIGPIPE (141)
+# SUMO refuses the scenario: its own message, exit 2 (bad input: SUMO says "Error:"), never SIGPIPE (141)
 study=$SRC/configs/traffic/rho015_nnn.xml
 sed 's#<processing>#<processing><no-such-option value="1"/>#' "$SRC/sumo_scenarios/jinyu/jinyu.sumocfg" \
   > "$d/sumo_scenarios/jinyu/bad.sumocfg"
 sed 's#jinyu.sumocfg#bad.sumocfg#' "$d/study.xml" > "$d/bad.xml"
-expect_error "SUMO refuses the scenario under --traci" 1 "SUMO could not load .*bad.sumocfg.*SUMO exited with status 1: Error: .*no-such-option" \
+expect_error "SUMO refuses the scenario under --traci" 2 "SUMO could not load .*bad.sumocfg.*SUMO exited with status 1: Error: .*no-such-option" \
   -- "$BTW" traffic "$d/bad.xml" --traci
 check "refused scenario: the partial folder says it failed" test -s out.partial/FAILED
 expect_error "no sumo in PATH" 1 "cannot find 'sumo' in PATH" -- env PATH=/nonexistent "$BTW" traffic "$study" --traci
