@@ -29,3 +29,14 @@ endforeach()
 
 # the fuzz targets' corpus replays (and, with BTW_FUZZ, the fuzzers)
 add_subdirectory(fuzz)
+
+# tests/answers/CASE/: a small run whose selected figures must agree with its
+# stored answers (tools/answers.sh; docs/answers.md).
+file(GLOB answer_cases CONFIGURE_DEPENDS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/answers/*)
+foreach(dir ${answer_cases})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(case ${dir} NAME)
+    add_test(NAME answers_${case} COMMAND bash ${CMAKE_SOURCE_DIR}/tools/answers.sh --btwsim $<TARGET_FILE:btwsim> ${case})
+    set_tests_properties(answers_${case} PROPERTIES LABELS answers TIMEOUT 600)
+  endif()
+endforeach()
