@@ -65,9 +65,11 @@ char *btw_outdir_path_of(btw_ctx *ctx, btw_outdir *od, const char *name);
 int btw_outdir_check(btw_ctx *ctx, btw_outdir *od);
 /* Close every file, check every write succeeded, replace an existing btwsim
  * DIR, rename to DIR.  On failure DIR.partial/FAILED holds the message (the
- * first failed write is the one named).  Frees od. */
+ * first failed write is the one named).  After a failed write every file
+ * is cut back to its last complete line.  Frees od. */
 int btw_outdir_commit(btw_ctx *ctx, btw_outdir *od);
-/* Close every file, leave DIR.partial/FAILED with `reason`.  Frees od. */
+/* Close every file, leave DIR.partial/FAILED with `reason` (after a failed
+ * write, the files cut back to their last complete line).  Frees od. */
 void btw_outdir_abort(btw_outdir *od, const char *reason);
 const char *btw_outdir_final_path(const btw_outdir *od);
 

@@ -449,6 +449,31 @@ int btw_outdir_check(btw_ctx *ctx, btw_outdir *od) {
   return od->failed_name[0] ? fail_write(ctx, od) : 0;
 }
 
+/* After a failed write a file may end in the middle of a line (stdio wrote
+ * part of its buffer before the disk filled): cut it back to its last
+ * complete line, so every row left is whole.  Best effort. */
+static void trim_partial_line(const char *dir, const char *name) {
+  char *path = btw_strdup_printf(NULL, "%s/%s", dir, name);
+  int fd = path ? open(path, O_RDWR | O_CLOEXEC | O_NOFOLLOW) : -1;
+  btw_free(path);
+  if (fd < 0) return;
+  struct stat st;
+  off_t end = fstat(fd, &st) == 0 && S_ISREG(st.st_mode) ? st.st_size : 0, keep = 0;
+  char buf[4096];
+  for (off_t at = end; at > 0 && !keep;) {
+    size_t n = at < (off_t)sizeof buf ? (size_t)at : sizeof buf;
+    at -= (off_t)n;
+    if (pread(fd, buf, n, at) != (ssize_t)n) break;
+    for (size_t k = n; k-- > 0;)
+      if (buf[k] == '\n') {
+        keep = at + (off_t)k + 1;
+        break;
+      }
+  }
+  if (keep < end && ftruncate(fd, keep) != 0) keep = end; /* left as it is */
+  close(fd);
+}
+
 static void close_all(btw_outdir *od) {
   for (int i = 0; i < od->n_files; i++) {
     FILE *f = od->files[i];
@@ -462,6 +487,9 @@ static void close_all(btw_outdir *od) {
       err = errno;
     }
     if (bad) note_failure(od, od->names[i], err);
+  }
+  for (int i = 0; i < od->n_files; i++) {
+    if (od->failed_name[0]) trim_partial_line(od->partial_path, od->names[i]);
     btw_free(od->names[i]);
   }
   od->n_files = 0;
