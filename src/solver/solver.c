@@ -52,6 +52,7 @@ void btw_solver_params_default(btw_solver_params *p) {
   p->zone_before_m = 300;
   p->zone_after_m = 50;
   p->divergence_m = 10;
+  p->airborne_limit_s = 1;
   p->threads = 1;
 }
 
@@ -79,6 +80,7 @@ typedef struct slot {
   btw_wheel_input in[MAX_WHEELS];
   wheel_state w[MAX_WHEELS];
   int on_deck;                        /* any wheel on the deck */
+  long airborne;                      /* substeps in a row with no wheel on the road */
   /* dense-solver scratch */
   int offset;                         /* first unknown of this vehicle */
 } slot;
@@ -548,6 +550,9 @@ static void publish(btw_solver *s, slot *sl, int joined, int lane) {
   pv->qd = btw_vehicle_integ_qd(sl->it);
   pv->qdd = btw_vehicle_integ_qdd(sl->it);
   pv->wheels = btw_vehicle_integ_wheels(sl->it);
+  int touching = 0;
+  for (int w = 0; w < sl->model->n_wheels && !touching; w++) touching = pv->wheels[w].n_contact > 0;
+  sl->airborne = joined || touching ? 0 : sl->airborne + 1;
 }
 
 /* ---- membership ------------------------------------------------------------ */
@@ -1048,6 +1053,15 @@ static int check_divergence(btw_ctx *ctx, const btw_solver *s, double t) {
                         "vehicle %d (vType '%s') diverged at t = %.4f s: %s = %.3g (limit %g): check the time step "
                         "and the vType's parameters",
                         sl->id, v->type_id, t, v->dof_names[i], q[i], lim);
+    if ((double)sl->airborne * s->p.dt > s->p.airborne_limit_s) {
+      int z = 0; /* the body's first vertical DOF, to say how high it flies */
+      while (z + 1 < v->n_dof && !strstr(v->dof_names[z], ".z")) z++;
+      return btw_fail(ctx, BTW_ENUMERIC,
+                      "vehicle %d (vType '%s') lost contact on every wheel for %.3g s at t = %.4f s (%s = %.3g m, "
+                      "speed %.2f m/s): check the time step, the vType's tyre and suspension parameters and the lift "
+                      "loads (wind)",
+                      sl->id, v->type_id, (double)sl->airborne * s->p.dt, t, v->dof_names[z], q[z], sl->kin.v);
+    }
   }
   return 0;
 }

@@ -122,6 +122,7 @@ typedef struct btw_solver_params {
   int n_lanes;
   double lane_offset_m[BTW_SOLVER_MAX_LANES]; /* lane centre from the shear centre, left + */
   double divergence_m;     /* |displacement| above this at any DOF is a divergence */
+  double airborne_limit_s; /* every wheel of a vehicle off the road this long is a divergence */
   int threads;             /* vehicles solved on this many threads (OpenMP; results do not
                               depend on it); 1 without OpenMP */
 } btw_solver_params;
@@ -131,7 +132,9 @@ typedef struct btw_solver_params {
  * converged answer by ~1e-6, a_w by ~1e-4 relative), 50 passes, vehicle tol
  * 1e-10, open road, deck at
  * 0, zone 300 m before and 50 m after, no lanes (lane offsets must be set),
- * divergence 10 m, 1 thread. */
+ * divergence 10 m, airborne limit 1 s (a traffic step: a real vehicle
+ * leaves the road for a few substeps over a bump, never for a second),
+ * 1 thread. */
 void btw_solver_params_default(btw_solver_params *p);
 
 /* ---- the solver --------------------------------------------------------- */
