@@ -76,7 +76,11 @@ struct btw_sumo {
   std::vector<int> active;     // slots in the network, ascending
   std::vector<int> departed;   // slots that departed in the last step
   int arrived_last = 0, collisions_last = 0, teleports_last = 0;
+  std::string incidents;       // the vehicles of the last step's collisions and teleports
   double time = 0;
+
+  // Name the vehicles of the step's collisions and teleports.
+  void name_incidents(const std::vector<std::string> &colliding, const std::vector<std::string> &teleported);
 
   virtual ~btw_sumo() {}
   virtual void start(const btw_sumo_options *opt) = 0;
@@ -479,7 +483,9 @@ struct Backend : btw_sumo {
       S::Simulation::subscribe(std::vector<int>{libsumo::VAR_TIME, libsumo::VAR_DEPARTED_VEHICLES_IDS,
                                 libsumo::VAR_ARRIVED_VEHICLES_IDS,
                                 libsumo::VAR_COLLIDING_VEHICLES_NUMBER,
-                                libsumo::VAR_TELEPORT_STARTING_VEHICLES_NUMBER});
+                                libsumo::VAR_TELEPORT_STARTING_VEHICLES_NUMBER,
+                                libsumo::VAR_COLLIDING_VEHICLES_IDS,
+                                libsumo::VAR_TELEPORT_STARTING_VEHICLES_IDS});
       read_network();
     } catch (const std::exception &e) {
       // a SUMO that fails to load exits, which resets the connection: then
@@ -595,6 +601,11 @@ struct Backend : btw_sumo {
     register_arrivals(as_strings(sim, libsumo::VAR_ARRIVED_VEHICLES_IDS));
     collisions_last = as_int(sim, libsumo::VAR_COLLIDING_VEHICLES_NUMBER);
     teleports_last = as_int(sim, libsumo::VAR_TELEPORT_STARTING_VEHICLES_NUMBER);
+    if (collisions_last || teleports_last)
+      name_incidents(as_strings(sim, libsumo::VAR_COLLIDING_VEHICLES_IDS),
+                     as_strings(sim, libsumo::VAR_TELEPORT_STARTING_VEHICLES_IDS));
+    else
+      incidents.clear();
     results = S::Vehicle::getAllSubscriptionResults();
 #else
     time = S::Simulation::getTime();
@@ -602,6 +613,11 @@ struct Backend : btw_sumo {
     register_arrivals(S::Simulation::getArrivedIDList());
     collisions_last = S::Simulation::getCollidingVehiclesNumber();
     teleports_last = S::Simulation::getStartingTeleportNumber();
+    // asked only when SUMO counted some: no extra call otherwise
+    if (collisions_last || teleports_last)
+      name_incidents(S::Simulation::getCollidingVehiclesIDList(), S::Simulation::getStartingTeleportIDList());
+    else
+      incidents.clear();
 #endif
     if (!departed.empty()) std::sort(active.begin(), active.end());
   }
@@ -732,15 +748,18 @@ namespace btw_backend_traci {
 btw_sumo *create();
 }
 
-// Run the statements; any exception becomes BTW_ESUMO with SUMO's message
-// (and, over libtraci, how the SUMO process ended and what it said).
+// Run the statements; any exception becomes BTW_ESUMO with SUMO's message,
+// the simulation time of the last step (and, over libtraci, how the SUMO
+// process ended and what it said).
 #define BTW_TRY(ctx, s, action, ...)                                                       \
   try {                                                                                    \
     __VA_ARGS__;                                                                           \
   } catch (const std::exception &e) {                                                      \
-    return btw_fail(ctx, BTW_ESUMO, "SUMO: %s: %s%s", action, e.what(), s->diagnose().c_str()); \
+    return btw_fail(ctx, BTW_ESUMO, "SUMO: %s at t = %g s: %s%s", action, s->time, e.what(),  \
+                    s->diagnose().c_str());                                                \
   } catch (...) {                                                                          \
-    return btw_fail(ctx, BTW_ESUMO, "SUMO: %s: unknown error%s", action, s->diagnose().c_str()); \
+    return btw_fail(ctx, BTW_ESUMO, "SUMO: %s at t = %g s: unknown error%s", action, s->time, \
+                    s->diagnose().c_str());                                                \
   }                                                                                        \
   return 0;
 
@@ -855,6 +874,22 @@ int btw_sumo_add_vehicle(btw_ctx *ctx, btw_sumo *s, const char *route_id, int vt
     *slot = k;
   })
 }
+
+void btw_sumo::name_incidents(const std::vector<std::string> &colliding, const std::vector<std::string> &teleported) {
+  incidents.clear();
+  auto list = [this](const char *what, const std::vector<std::string> &ids) {
+    if (ids.empty()) return;
+    if (!incidents.empty()) incidents += "; ";
+    incidents += what;
+    for (size_t i = 0; i < ids.size() && i < 6; i++) incidents += (i ? ", '" : " '") + ids[i] + "'";
+    if (ids.size() > 6) incidents += " and " + std::to_string(ids.size() - 6) + " more";
+  };
+  list("colliding", colliding);
+  list("teleported", teleported);
+  if (incidents.empty()) incidents = "SUMO did not name the vehicles";
+}
+
+const char *btw_sumo_incidents(const btw_sumo *s) { return s->incidents.c_str(); }
 
 const char *btw_sumo_vehicle_id(const btw_sumo *s, int slot) {
   return s->slot_ids[(size_t)slot].c_str();

@@ -93,6 +93,10 @@ int btw_sumo_add_route(btw_ctx *ctx, btw_sumo *s, const char *route_id, const in
 int btw_sumo_add_vehicle(btw_ctx *ctx, btw_sumo *s, const char *route_id, int vtype, int lane,
                          double pos, double speed, int *slot);
 const char *btw_sumo_vehicle_id(const btw_sumo *s, int slot);
+/* The vehicles of the last step's collisions and teleports, e.g.
+ * "colliding 'a', 'b'; teleported 'c'" (at most 6 named per kind); "" when
+ * SUMO counted none. */
+const char *btw_sumo_incidents(const btw_sumo *s);
 
 /* Hand a vehicle to btwsim: SUMO's safety checks and lane changing off. */
 int btw_sumo_take_control(btw_ctx *ctx, btw_sumo *s, int slot);

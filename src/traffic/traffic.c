@@ -542,8 +542,8 @@ static int read_state(btw_ctx *ctx, btw_traffic *t, int at_rule_step) {
   t->collisions += t->st.collisions;
   t->teleports += t->st.teleports;
   if (t->st.collisions || t->st.teleports)
-    btw_warn(ctx, "SUMO reports %d collision(s) and %d teleport(s) at t = %g s", t->st.collisions,
-             t->st.teleports, btw_sumo_time(t->sumo));
+    btw_warn(ctx, "SUMO reports %d collision(s) and %d teleport(s) at t = %g s: %s", t->st.collisions,
+             t->st.teleports, btw_sumo_time(t->sumo), btw_sumo_incidents(t->sumo));
   const double cell = t->cfg.cell_m, dt = 1.0 / t->cfg.substeps;
   size_t n = 0;
   for (size_t i = 0; i < t->st.n; i++) {

@@ -1,0 +1,52 @@
+#!/bin/bash
+# SUMO's own failures during `btwsim traffic`:
+#  - collisions (vTypes whose minGap the cells do not keep, collision check
+#    at a full minGap, a jammed ring): each step's warning names the vehicles
+#    and the time, lanes.csv counts them, the run completes (exit 0);
+#  - the SUMO server killed mid-run (--traci): exit 1 at once (no hang), one
+#    line naming SUMO, the time and how it ended; DIR.partial/FAILED says so.
+source "$(dirname "$0")/../cli_lib.sh"
+export OPENBLAS_NUM_THREADS=1
+sed 's/minGap="0"/minGap="2.5" collisionMinGapFactor="1"/' "$SRC/vtypes/classes.xml" > classes.xml
+sed "s#short_ring.net.xml#$SRC/sumo_scenarios/short_ring/short_ring.net.xml#; s#\.\./\.\./vtypes/classes.xml#classes.xml#" \
+  "$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" > ring.sumocfg
+cat > jam.xml <<XML
+<btwsim seed="4"><traffic sumocfg="ring.sumocfg" route="approach_in bridge approach_out" boundary="periodic"
+  occupancy="0.9" warmup="5" steps="10"/></btwsim>
+XML
+for backend in libsumo traci; do
+  opt=(); [ $backend = traci ] && opt=(--traci)
+  "$BTW" traffic jam.xml -o "c_$backend" "${opt[@]}" > /dev/null 2> err.txt; rc=$?
+  check "$backend collisions: the run completes ($(tail -1 err.txt))" test $rc = 0
+  check "$backend collisions: a step's warning names the vehicles and the time" \
+    grep -Eq "^btwsim: warning: SUMO reports [0-9]+ collision\(s\) and 0 teleport\(s\) at t = [0-9]+ s: colliding 'v[0-9]+'(, 'v[0-9]+')+" err.txt
+  n=$(sed -n 's/^btwsim: warning: SUMO reported \([0-9]*\) collisions and 0 teleports in the run (counted in lanes.csv)$/\1/p' err.txt)
+  check "$backend collisions: the total is warned ($n)" test -n "$n" -a "${n:-0}" -gt 0
+  check "$backend collisions: lanes.csv counts them" grep -q "^# SUMO incidents: $n collisions, 0 teleports$" "c_$backend/lanes.csv"
+done
+# without the minGap, the same jam has none, and lanes.csv says so
+cat > ok.xml <<XML
+<btwsim seed="4"><traffic sumocfg="$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" route="approach_in bridge approach_out"
+  boundary="periodic" occupancy="0.9" warmup="5" steps="10"/></btwsim>
+XML
+"$BTW" traffic ok.xml -o ok --quiet > /dev/null 2> err.txt || fail "plain jam: $(cat err.txt)"
+check "no incidents: lanes.csv says 0" grep -q "^# SUMO incidents: 0 collisions, 0 teleports$" ok/lanes.csv
+
+# SUMO killed mid-run: a long run, its server killed after 3 s
+sed 's/occupancy="0.9" warmup="5" steps="10"/occupancy="0.3" warmup="5" steps="1000000"/' ok.xml > long.xml
+"$BTW" traffic long.xml -o k --traci --quiet --force > /dev/null 2> err.txt &
+pid=$!
+for i in $(seq 1 100); do server=$(pgrep -P $pid -x sumo) && break; sleep 0.1; done
+[ -n "${server:-}" ] || die "no SUMO server under btwsim ($pid)"
+sleep 3
+kill -9 "$server"
+for i in $(seq 1 300); do kill -0 $pid 2> /dev/null || break; sleep 0.1; done
+if kill -0 $pid 2> /dev/null; then kill $pid; die "btwsim still runs 30 s after its SUMO died"; fi
+wait $pid; rc=$?
+check "SUMO killed: exit 1 ($(cat err.txt))" test $rc = 1
+check "SUMO killed: one line naming SUMO, the time and how it ended" \
+  grep -Eq "^btwsim traffic: error: SUMO: [a-z ]+ at t = [0-9]+ s: .*SUMO was killed by signal 9" err.txt
+check "SUMO killed: one line on stderr" test "$(grep -c '' err.txt)" = 1
+check "SUMO killed: FAILED says so" grep -q "SUMO was killed by signal 9" k.partial/FAILED
+check "SUMO killed: no complete folder" test ! -e k
+finish
