@@ -159,7 +159,7 @@ static void test_close_ends_server(void **state) {
   btw_sumo_options bad = {.sumocfg = BTW_SOURCE_DIR "/tests/data/traffic/missing.sumocfg",
                           .step_length_s = 1.0, .use_traci = 1};
   btw_sumo *t = NULL;
-  assert_int_equal(btw_sumo_open(&ctx, &bad, &t), BTW_ESUMO);
+  assert_int_equal(btw_sumo_open(&ctx, &bad, &t), BTW_EINVAL); /* SUMO said "Error:": bad input */
   assert_null(t);
   if (!strstr(ctx.message, "SUMO exited with status 1"))
     fail_msg("message '%s' does not give SUMO's end", ctx.message);

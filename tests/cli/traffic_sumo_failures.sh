@@ -1,7 +1,7 @@
 #!/bin/bash
 # SUMO's own failures during `btwsim traffic`:
 #  - collisions (vTypes whose minGap the cells do not keep, collision check
-#    at a full minGap, a jammed ring): each step's warning names the vehicles
+#    at a full minGap, inserted with room, then bunched by the rule): each step's warning names the vehicles
 #    and the time, lanes.csv counts them, the run completes (exit 0);
 #  - the SUMO server killed mid-run (--traci): exit 1 at once (no hang), one
 #    line naming SUMO, the time and how it ended; DIR.partial/FAILED says so.
@@ -12,7 +12,7 @@ sed "s#short_ring.net.xml#$SRC/sumo_scenarios/short_ring/short_ring.net.xml#; s#
   "$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" > ring.sumocfg
 cat > jam.xml <<XML
 <btwsim seed="4"><traffic sumocfg="ring.sumocfg" route="approach_in bridge approach_out" boundary="periodic"
-  occupancy="0.9" warmup="5" steps="10"/></btwsim>
+  occupancy="0.3" warmup="0" steps="30"/></btwsim>
 XML
 for backend in libsumo traci; do
   opt=(); [ $backend = traci ] && opt=(--traci)
@@ -24,7 +24,7 @@ for backend in libsumo traci; do
   check "$backend collisions: the total is warned ($n)" test -n "$n" -a "${n:-0}" -gt 0
   check "$backend collisions: lanes.csv counts them" grep -q "^# SUMO incidents: $n collisions, 0 teleports$" "c_$backend/lanes.csv"
 done
-# without the minGap, the same jam has none, and lanes.csv says so
+# without the minGap, a jam has none, and lanes.csv says so
 cat > ok.xml <<XML
 <btwsim seed="4"><traffic sumocfg="$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" route="approach_in bridge approach_out"
   boundary="periodic" occupancy="0.9" warmup="5" steps="10"/></btwsim>
