@@ -312,7 +312,7 @@ int btw_cmd_traffic(int argc, char **argv) {
     else if (access(d, W_OK | X_OK))
       rc = btw_fail(&ctx, BTW_EINVAL, "--collision-output '%s': cannot write in '%s': %s", collisions, d,
                     strerror(errno));
-    free(dir);
+    btw_free(dir);
   }
   if (!rc && !(outdir = btw_app_output_dir(&ctx, &cli))) rc = ctx.status;
   if (!rc) {
