@@ -7,10 +7,13 @@
  * fundamental.csv (flow and mean speed against density, per lane and total).
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <libgen.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "app.h"
 #include "io.h"
@@ -172,9 +175,14 @@ static int run_single(traffic_job *job) {
     return rc;
   }
   rc = 0;
+  /* SUMO's incidents (each warned with its vehicles and time) are counted in
+   * lanes.csv: the rule's positions stand, SUMO only judged the gaps
+   * (e.g. a vType's minGap the cells do not keep) */
+  fprintf(ls, "# SUMO incidents: %ld collisions, %ld teleports\n", btw_traffic_collisions(t),
+          btw_traffic_teleports(t));
   if (btw_traffic_collisions(t) || btw_traffic_teleports(t))
-    rc = btw_fail(ctx, BTW_EINTERNAL, "SUMO reported %ld collisions and %ld teleports",
-                  btw_traffic_collisions(t), btw_traffic_teleports(t));
+    btw_warn(ctx, "SUMO reported %ld collisions and %ld teleports in the run (counted in lanes.csv)",
+             btw_traffic_collisions(t), btw_traffic_teleports(t));
   fprintf(ls, "%s\n", summary_columns);
   for (int l = 0; l < btw_traffic_lanes(t); l++) write_summary_row(ls, "", &whole, l);
   write_summary_row(ls, "", &whole, -1);
@@ -297,6 +305,15 @@ int btw_cmd_traffic(int argc, char **argv) {
   job.tc.use_traci = traci || gui;
   job.tc.verbose = ctx.verbosity >= BTW_VERBOSE;
   if (collisions && !(job.tc.collision_output = btw_strdup(&ctx, collisions)) && !rc) rc = ctx.status;
+  if (!rc && collisions) { /* SUMO would refuse it only after loading, as a SUMO failure (exit 1) */
+    char *dir = btw_strdup(&ctx, collisions);
+    const char *d = dir ? dirname(dir) : NULL;
+    if (!dir) rc = ctx.status;
+    else if (access(d, W_OK | X_OK))
+      rc = btw_fail(&ctx, BTW_EINVAL, "--collision-output '%s': cannot write in '%s': %s", collisions, d,
+                    strerror(errno));
+    btw_free(dir);
+  }
   if (!rc && !(outdir = btw_app_output_dir(&ctx, &cli))) rc = ctx.status;
   if (!rc) {
     dump = btw_config_dump(&ctx, job.cfg);

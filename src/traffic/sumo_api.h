@@ -8,7 +8,9 @@
  * Vehicles are addressed by small integer slots, not strings: the C++ side
  * keeps the id <-> slot map, and btw_sumo_poll() fills C arrays with the state
  * of every vehicle in one call per step.  Every libsumo::TraCIException
- * becomes BTW_ESUMO with SUMO's message in the context.
+ * becomes BTW_ESUMO with SUMO's message in the context; only a load that
+ * SUMO refuses with its own "Error: " (the scenario's files or options) is
+ * BTW_EINVAL, bad input.
  *
  * libtraci (use_traci): btwsim starts `sumo`/`sumo-gui` from PATH itself,
  * with fork/execve and an argument vector (no shell), on a listening socket
@@ -91,6 +93,10 @@ int btw_sumo_add_route(btw_ctx *ctx, btw_sumo *s, const char *route_id, const in
 int btw_sumo_add_vehicle(btw_ctx *ctx, btw_sumo *s, const char *route_id, int vtype, int lane,
                          double pos, double speed, int *slot);
 const char *btw_sumo_vehicle_id(const btw_sumo *s, int slot);
+/* The vehicles of the last step's collisions and teleports, e.g.
+ * "colliding 'a', 'b'; teleported 'c'" (at most 6 named per kind); "" when
+ * SUMO counted none. */
+const char *btw_sumo_incidents(const btw_sumo *s);
 
 /* Hand a vehicle to btwsim: SUMO's safety checks and lane changing off. */
 int btw_sumo_take_control(btw_ctx *ctx, btw_sumo *s, int slot);
