@@ -247,6 +247,30 @@ void btw_lines_close(btw_lines *l);
 const char *btw_quote(char *buf, size_t size, const char *text, size_t max);
 #define BTW_QUOTE_MAX 40 /* bytes of a value quoted in messages */
 
+/* ---- checkpoints -------------------------------------------------------- */
+/* A checkpoint is a binary stream of tagged sections in the machine's own
+ * byte order and type sizes (it is resumed by the same btwsim, which the
+ * program checks).  Each module that holds dynamic state saves it with a
+ * btw_<module>_save(ctx, obj, FILE *) and reads it back with the matching
+ * _restore into an object created from the same configuration; a section
+ * starts with an 8-byte tag so a mismatch is found where it happens.  Reads
+ * fail with BTW_EINVAL "checkpoint: truncated or corrupt (in SECTION)",
+ * writes with BTW_EIO. */
+int btw_ckpt_put(btw_ctx *ctx, FILE *f, const void *p, size_t n);
+int btw_ckpt_get(btw_ctx *ctx, FILE *f, void *p, size_t n);
+/* Write `tag` (up to 8 characters) / read one and check it is `tag`. */
+int btw_ckpt_tag(btw_ctx *ctx, FILE *f, const char *tag);
+int btw_ckpt_expect(btw_ctx *ctx, FILE *f, const char *tag);
+#define BTW_CKPT_PUT(ctx, f, x) btw_ckpt_put((ctx), (f), &(x), sizeof(x))
+#define BTW_CKPT_GET(ctx, f, x) btw_ckpt_get((ctx), (f), &(x), sizeof(x))
+/* A random stream's position (GSL: gsl_rng_state, gsl_rng_size); restore
+ * checks the generator type and size. */
+int btw_rng_save(btw_ctx *ctx, FILE *f, const gsl_rng *r);
+int btw_rng_restore(btw_ctx *ctx, FILE *f, gsl_rng *r);
+/* FNV-1a, 64 bits, of n bytes, continuing from h (start: BTW_HASH_INIT). */
+#define BTW_HASH_INIT 0xcbf29ce484222325ULL
+uint64_t btw_hash(uint64_t h, const void *p, size_t n);
+
 /* ---- small helpers ----------------------------------------------------- */
 /* Allocation through ctx's allocator (the default one when ctx is NULL);
  * each records BTW_ENOMEM "out of memory (...)" in the context and returns
