@@ -342,3 +342,51 @@ int btw_vehicle_integ_set_state(btw_vehicle_integ *it, const btw_vehicle_motion 
 
 double btw_vehicle_integ_dt(const btw_vehicle_integ *it) { return it->dt; }
 const btw_vehicle *btw_vehicle_integ_vehicle(const btw_vehicle_integ *it) { return it->v; }
+
+/* ---- checkpoint ------------------------------------------------------------ */
+int btw_vehicle_integ_save(btw_ctx *ctx, const btw_vehicle_integ *it, FILE *f) {
+  const size_t n = (size_t)it->n, nw = (size_t)it->v->n_wheels;
+  int rc = btw_ckpt_tag(ctx, f, "vinteg");
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, it->n);
+  if (!rc) rc = btw_ckpt_put(ctx, f, it->A, n * n * sizeof *it->A);
+  if (!rc) rc = btw_ckpt_put(ctx, f, it->piv, n * sizeof *it->piv);
+  if (!rc) rc = btw_ckpt_put(ctx, f, it->inv_d, n * sizeof *it->inv_d);
+  if (!rc) rc = btw_ckpt_put(ctx, f, it->q, n * sizeof *it->q);
+  if (!rc) rc = btw_ckpt_put(ctx, f, it->qd, n * sizeof *it->qd);
+  if (!rc) rc = btw_ckpt_put(ctx, f, it->qdd, n * sizeof *it->qdd);
+  if (!rc) rc = btw_ckpt_put(ctx, f, it->wf, nw * sizeof *it->wf);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, it->factored);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, it->full);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, it->tol);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, it->iters);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, it->facts);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, it->max_iter);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, it->step_iters);
+  return rc;
+}
+
+int btw_vehicle_integ_restore(btw_ctx *ctx, btw_vehicle_integ *it, FILE *f) {
+  const size_t n = (size_t)it->n, nw = (size_t)it->v->n_wheels;
+  int m = 0;
+  int rc = btw_ckpt_expect(ctx, f, "vinteg");
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, m);
+  if (!rc && m != it->n)
+    return btw_fail(ctx, BTW_EINVAL, "checkpoint: a vehicle integrator of %d DOFs for vType '%s' (%d)", m,
+                    it->v->type_id, it->n);
+  if (!rc) rc = btw_ckpt_get(ctx, f, it->A, n * n * sizeof *it->A);
+  if (!rc) rc = btw_ckpt_get(ctx, f, it->piv, n * sizeof *it->piv);
+  if (!rc) rc = btw_ckpt_get(ctx, f, it->inv_d, n * sizeof *it->inv_d);
+  if (!rc) rc = btw_ckpt_get(ctx, f, it->q, n * sizeof *it->q);
+  if (!rc) rc = btw_ckpt_get(ctx, f, it->qd, n * sizeof *it->qd);
+  if (!rc) rc = btw_ckpt_get(ctx, f, it->qdd, n * sizeof *it->qdd);
+  if (!rc) rc = btw_ckpt_get(ctx, f, it->wf, nw * sizeof *it->wf);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, it->factored);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, it->full);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, it->tol);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, it->iters);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, it->facts);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, it->max_iter);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, it->step_iters);
+  it->in_step = it->trial_ok = 0;
+  return rc;
+}

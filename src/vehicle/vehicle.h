@@ -287,5 +287,11 @@ const btw_wheel_force *btw_vehicle_integ_wheels(const btw_vehicle_integ *it);
  * largest iteration count of one step. */
 void btw_vehicle_integ_stats(const btw_vehicle_integ *it, long *iterations, long *factorisations,
                              int *max_iter);
+/* Checkpoint (core.h): the accepted state, the wheel forces, the Newton
+ * matrix's factors (modified Newton keeps them from step to step, so they
+ * are part of what the next step computes) and the counters; between steps
+ * only.  Restore into an integrator made for the same vehicle and dt. */
+int btw_vehicle_integ_save(btw_ctx *ctx, const btw_vehicle_integ *it, FILE *f);
+int btw_vehicle_integ_restore(btw_ctx *ctx, btw_vehicle_integ *it, FILE *f);
 
 #endif /* BTW_VEHICLE_H */
