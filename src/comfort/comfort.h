@@ -162,6 +162,11 @@ int btw_comfort_clone(btw_ctx *ctx, const btw_comfort *proto, btw_comfort **out)
 void btw_comfort_destroy(btw_comfort *c);
 /* Start a new record (filters and statistics to zero). */
 void btw_comfort_reset(btw_comfort *c);
+/* Checkpoint (core.h): the record so far — filter states, delay lines,
+ * running sums and scales — not the parameters; restore into an evaluator
+ * created (or cloned) with the same parameters. */
+int btw_comfort_save(btw_ctx *ctx, const btw_comfort *c, FILE *f);
+int btw_comfort_restore(btw_ctx *ctx, btw_comfort *c, FILE *f);
 /* One sample of the three axes (m/s^2). */
 void btw_comfort_push(btw_comfort *c, double ax, double ay, double az);
 /* n samples; any pointer may be NULL for an axis that is zero. */

@@ -307,3 +307,31 @@ char *btw_comfort_bands_text(unsigned mask, char *buf, size_t size) {
   if (!len) snprintf(buf, size, "(none)");
   return buf;
 }
+
+/* ---- checkpoint ------------------------------------------------------------ */
+int btw_comfort_save(btw_ctx *ctx, const btw_comfort *c, FILE *f) {
+  int rc = btw_ckpt_tag(ctx, f, "comfort");
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, c->n);
+  for (int i = 0; i < 3 && !rc; i++) {
+    const struct btw_wfilter *w = &c->f[i];
+    rc = BTW_CKPT_PUT(ctx, f, w->s);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, w->buf);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, w->pos);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, c->st[i]);
+  }
+  return rc;
+}
+
+int btw_comfort_restore(btw_ctx *ctx, btw_comfort *c, FILE *f) {
+  int rc = btw_ckpt_expect(ctx, f, "comfort");
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, c->n);
+  for (int i = 0; i < 3 && !rc; i++) {
+    struct btw_wfilter *w = &c->f[i];
+    rc = BTW_CKPT_GET(ctx, f, w->s);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, w->buf);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, w->pos);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, c->st[i]);
+    if (!rc && (w->pos < 0 || w->pos >= BTW_WF_TAPS)) rc = btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt comfort filter");
+  }
+  return rc;
+}
