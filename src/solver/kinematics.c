@@ -429,3 +429,70 @@ int btw_prescribed_at(const btw_prescribed *p, double t, double lane_offset, btw
   *k = (btw_solver_kin){.s = s, .v = v, .a = a, .e = lane_offset, .ed = 0, .edd = 0};
   return 0;
 }
+
+/* ---- checkpoint ----------------------------------------------------------------- */
+int btw_kin_save(btw_ctx *ctx, const btw_kin *k, FILE *f) {
+  int rc = btw_ckpt_tag(ctx, f, "kin");
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, k->t_last);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, k->have_frame);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, k->max_lead);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, k->max_accel);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, k->v_seen);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, k->n_known);
+  for (size_t j = 0; j < k->n_known && !rc; j++) {
+    const kin_vehicle *v = k->veh[k->known[j]];
+    rc = BTW_CKPT_PUT(ctx, f, k->known[j]);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, v->count);
+    for (int i = 0; i < v->count && !rc; i++) rc = btw_ckpt_put(ctx, f, frame_at(v, i), sizeof(kin_frame));
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, v->s_wrapped);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, v->first_t);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, v->last_t);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, v->alive);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, v->have_piece);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, v->pc);
+  }
+  return rc;
+}
+
+int btw_kin_restore(btw_ctx *ctx, btw_kin *k, FILE *f) {
+  size_t n = 0;
+  if (k->n_known) return btw_fail(ctx, BTW_EINVAL, "checkpoint: restore into used kinematics");
+  int rc = btw_ckpt_expect(ctx, f, "kin");
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, k->t_last);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, k->have_frame);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, k->max_lead);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, k->max_accel);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, k->v_seen);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, n);
+  if (!rc && n > 10000000) return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt kinematics (%zu vehicles)", n);
+  if (!rc && n) {
+    int *g = realloc(k->known, n * sizeof *g);
+    if (!g) return btw_fail(ctx, BTW_ENOMEM, "kinematics: out of memory");
+    k->known = g, k->cap_known = n;
+  }
+  for (size_t j = 0; j < n && !rc; j++) {
+    int id = -1, count = 0;
+    rc = BTW_CKPT_GET(ctx, f, id);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, count);
+    if (!rc && (id < 0 || count < 0 || count > 1000000 || ((size_t)id < k->n_ids && k->veh[id])))
+      rc = btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt kinematics (vehicle %d, %d frames)", id, count);
+    if (!rc) rc = grow_ids(ctx, k, (size_t)id + 1);
+    if (rc) break;
+    kin_vehicle *v = calloc(1, sizeof *v);
+    if (!v) return btw_fail(ctx, BTW_ENOMEM, "kinematics: out of memory");
+    k->veh[id] = v;
+    k->known[k->n_known++] = id;
+    for (int i = 0; i < count && !rc; i++) {
+      kin_frame fr;
+      rc = btw_ckpt_get(ctx, f, &fr, sizeof fr);
+      if (!rc) rc = append(ctx, v, &fr);
+    }
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, v->s_wrapped);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, v->first_t);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, v->last_t);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, v->alive);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, v->have_piece);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, v->pc);
+  }
+  return rc;
+}

@@ -1235,3 +1235,137 @@ double btw_solver_energy(const btw_solver *s) {
   }
   return e;
 }
+
+/* ---- checkpoint ----------------------------------------------------------------- */
+/* A slot's wheel states but for the rows pointer (the rows are a function of
+ * the kinematics, recomputed by wheel_geometry). */
+static int put_wheels(btw_ctx *ctx, FILE *f, const slot *sl) {
+  int rc = 0;
+  for (int w = 0; w < MAX_WHEELS && !rc; w++) {
+    wheel_state ws = sl->w[w];
+    ws.rows = NULL;
+    rc = BTW_CKPT_PUT(ctx, f, ws);
+  }
+  return rc;
+}
+
+int btw_solver_save(btw_ctx *ctx, const btw_solver *s, FILE *f) {
+  const size_t nb = s->nb;
+  int rc = btw_ckpt_tag(ctx, f, "solver");
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, s->nb);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, s->n_slots);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, s->t0);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, s->t);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, s->steps);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, s->st);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, s->n_f);
+  const double *vecs[] = {s->q, s->qd, s->qdd, s->f1, s->f2};
+  for (size_t i = 0; nb && i < sizeof vecs / sizeof *vecs && !rc; i++) rc = btw_ckpt_put(ctx, f, vecs[i], nb * sizeof(double));
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, s->n_active);
+  if (!rc && s->n_active) rc = btw_ckpt_put(ctx, f, s->active, s->n_active * sizeof *s->active);
+  for (size_t i = 0; i < s->n_slots && !rc; i++) {
+    const slot *sl = &s->slots[i];
+    rc = BTW_CKPT_PUT(ctx, f, sl->used);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, sl->generation);
+    if (rc || !sl->used) continue;
+    btw_solver_vehicle pub = sl->pub;
+    pub.model = NULL, pub.q = pub.qd = pub.qdd = NULL, pub.wheels = NULL;
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, sl->id);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, pub);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, sl->kin);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, sl->m);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, sl->Mr);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, sl->fext);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, sl->in);
+    if (!rc) rc = put_wheels(ctx, f, sl);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, sl->on_deck);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, sl->offset);
+    if (!rc) rc = btw_vehicle_integ_save(ctx, sl->it, f);
+  }
+  return rc;
+}
+
+int btw_solver_restore(btw_ctx *ctx, btw_solver *s, FILE *f, btw_solver_model_fn model, void *ud) {
+  size_t nb = 0, n_slots = 0;
+  int rc = btw_ckpt_expect(ctx, f, "solver");
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, nb);
+  if (!rc && nb != s->nb) return btw_fail(ctx, BTW_EINVAL, "checkpoint: a solver of %zu modes, this one has %zu", nb, s->nb);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, n_slots);
+  if (!rc && n_slots > 1000000) return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt solver (%zu slots)", n_slots);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, s->t0);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, s->t);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, s->steps);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, s->st);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, s->n_f);
+  double *vecs[] = {s->q, s->qd, s->qdd, s->f1, s->f2};
+  for (size_t i = 0; nb && i < sizeof vecs / sizeof *vecs && !rc; i++) rc = btw_ckpt_get(ctx, f, vecs[i], nb * sizeof(double));
+  size_t n_active = 0;
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, n_active);
+  if (!rc && n_active > n_slots) return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt solver (%zu active)", n_active);
+  /* the pool as it was: every slot with its rows (free ones too: they are
+   * handed out lowest first) */
+  for (size_t i = 0; i < s->n_slots; i++) s->slots[i].used = 0;
+  if (!rc) rc = grow_slots(ctx, s, n_slots);
+  for (size_t i = s->n_slots; !rc && i < n_slots; i++) {
+    slot *sl = &s->slots[i];
+    memset(sl, 0, sizeof *sl);
+    s->n_slots = i + 1;
+    if (s->nb) {
+      double *rows = btw_calloc(ctx, (size_t)MAX_WHEELS * 4 * s->nb, sizeof(double));
+      if (!rows) return BTW_ENOMEM;
+      for (int w = 0; w < MAX_WHEELS; w++) sl->w[w].rows = rows + (size_t)w * 4 * s->nb;
+    }
+  }
+  if (!rc && s->n_slots != n_slots) return btw_fail(ctx, BTW_EINVAL, "checkpoint: restore into a used solver");
+  if (!rc && n_active) rc = btw_ckpt_get(ctx, f, s->active, n_active * sizeof *s->active);
+  if (!rc) s->n_active = n_active;
+  if (s->n_ids) memset(s->slot_of_id, 0, s->n_ids * sizeof *s->slot_of_id);
+  for (size_t i = 0; i < n_slots && !rc; i++) {
+    slot *sl = &s->slots[i];
+    rc = BTW_CKPT_GET(ctx, f, sl->used);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, sl->generation);
+    if (rc || !sl->used) continue;
+    btw_solver_vehicle pub;
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, sl->id);
+    if (!rc && sl->id < 0) rc = btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt solver (vehicle id %d)", sl->id);
+    const btw_vehicle *v = NULL;
+    if (!rc) rc = model(ud, sl->id, &v);
+    if (!rc && (v->n_dof > MAX_DOF || v->n_wheels > MAX_WHEELS))
+      rc = btw_fail(ctx, BTW_EINVAL, "checkpoint: vehicle %d does not fit the solver", sl->id);
+    if (!rc) rc = grow_ids(ctx, s, (size_t)sl->id + 1);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, pub);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, sl->kin);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, sl->m);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, sl->Mr);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, sl->fext);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, sl->in);
+    wheel_state ws[MAX_WHEELS];
+    if (!rc) rc = btw_ckpt_get(ctx, f, ws, sizeof ws);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, sl->on_deck);
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, sl->offset);
+    if (rc) break;
+    sl->model = v;
+    if (!sl->it && (rc = btw_vehicle_integ_create(ctx, v, s->p.dt, &sl->it))) break;
+    if ((rc = btw_vehicle_integ_restore(ctx, sl->it, f))) break;
+    /* the rows from the kinematics (deterministic), then the saved states */
+    int on_deck = sl->on_deck;
+    wheel_geometry(s, sl);
+    for (int w = 0; w < MAX_WHEELS; w++) {
+      double *rows = sl->w[w].rows;
+      sl->w[w] = ws[w];
+      sl->w[w].rows = rows;
+    }
+    sl->on_deck = on_deck;
+    sl->pub = pub;
+    sl->pub.model = v;
+    sl->pub.q = btw_vehicle_integ_q(sl->it);
+    sl->pub.qd = btw_vehicle_integ_qd(sl->it);
+    sl->pub.qdd = btw_vehicle_integ_qdd(sl->it);
+    sl->pub.wheels = btw_vehicle_integ_wheels(sl->it);
+    s->slot_of_id[sl->id] = (int)i + 1;
+  }
+  for (size_t a = 0; !rc && a < s->n_active; a++)
+    if (s->active[a] < 0 || (size_t)s->active[a] >= n_slots || !s->slots[s->active[a]].used)
+      rc = btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt solver (active list)");
+  return rc;
+}

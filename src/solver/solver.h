@@ -201,6 +201,18 @@ typedef struct btw_solver_stats {
 } btw_solver_stats;
 void btw_solver_get_stats(const btw_solver *s, btw_solver_stats *st);
 
+/* Checkpoint (core.h), between steps (after start or a step): time and
+ * substeps, the bridge's q, q̇, q̈ and the predictor's last loads, the
+ * counters, the active list in its order and every slot — free ones by
+ * their generation, used ones with their vehicle's id, kinematics, loads,
+ * wheel states and integrator (btw_vehicle_integ_save).  Restore into a
+ * solver created with the same parameters, modes, road and loads; `model`
+ * gives the model of vehicle `id` — the one the caller will list for it
+ * (the solver compares models by address). */
+typedef int (*btw_solver_model_fn)(void *ud, int id, const btw_vehicle **model);
+int btw_solver_save(btw_ctx *ctx, const btw_solver *s, FILE *f);
+int btw_solver_restore(btw_ctx *ctx, btw_solver *s, FILE *f, btw_solver_model_fn model, void *ud);
+
 /* Total mechanical energy (J): bridge ½q̇ᵀq̇ + ½qᵀKq, every active vehicle's
  * btw_vehicle_energy (tyre springs measured from the deck), for tests. */
 double btw_solver_energy(const btw_solver *s);
@@ -264,5 +276,10 @@ int btw_kin_at(btw_kin *k, double t, btw_solver_input *in, size_t cap, size_t *n
  * (m), and the largest |acceleration| produced (m/s²). */
 double btw_kin_max_lead_m(const btw_kin *k);
 double btw_kin_max_accel(const btw_kin *k);
+/* Checkpoint (core.h): every vehicle's recent frames and cached piece, in
+ * the order of arrival (which orders btw_kin_at's output), and the
+ * counters.  Restore into kinematics created with the same parameters. */
+int btw_kin_save(btw_ctx *ctx, const btw_kin *k, FILE *f);
+int btw_kin_restore(btw_ctx *ctx, btw_kin *k, FILE *f);
 
 #endif /* BTW_SOLVER_H */
