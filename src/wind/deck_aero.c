@@ -599,3 +599,48 @@ void btw_wind_deck_reset(btw_wind_deck *d, double t, const double *q) {
   d->t_acc = t;
   d->h_cache = NAN; /* the first step of a new length rebuilds H */
 }
+
+/* ---- checkpoint ----------------------------------------------------------------- */
+int wind_deck_save(btw_ctx *ctx, const btw_wind_deck *d, FILE *f) {
+  const size_t nm = d->nm;
+  int rc = btw_ckpt_tag(ctx, f, "wdeck");
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, d->nm);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, d->n_lags);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, d->t_acc);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, d->h_cache);
+  if (!rc) rc = btw_ckpt_put(ctx, f, d->q_acc, nm * sizeof *d->q_acc);
+  if (!rc) rc = btw_ckpt_put(ctx, f, d->cvec, nm * sizeof *d->cvec);
+  /* H is a function of h_cache, but rebuilding it here would be one more
+   * code path that must give the same bits: it is stored */
+  if (!rc) rc = btw_ckpt_put(ctx, f, d->H, nm * nm * sizeof *d->H);
+  for (int l = 0; l < MAX_LAGS && !rc; l++) {
+    int have = d->x_acc[l] != NULL;
+    rc = BTW_CKPT_PUT(ctx, f, have);
+    if (!rc && have) rc = btw_ckpt_put(ctx, f, d->x_acc[l], nm * sizeof *d->x_acc[l]);
+  }
+  return rc;
+}
+
+int wind_deck_restore(btw_ctx *ctx, btw_wind_deck *d, FILE *f) {
+  const size_t nm = d->nm;
+  size_t n = 0;
+  int lags = 0;
+  int rc = btw_ckpt_expect(ctx, f, "wdeck");
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, n);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, lags);
+  if (!rc && (n != nm || lags != d->n_lags))
+    return btw_fail(ctx, BTW_EINVAL, "checkpoint: deck wind loads of %zu modes and %d lags, not %zu and %d", n, lags,
+                    nm, d->n_lags);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, d->t_acc);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, d->h_cache);
+  if (!rc) rc = btw_ckpt_get(ctx, f, d->q_acc, nm * sizeof *d->q_acc);
+  if (!rc) rc = btw_ckpt_get(ctx, f, d->cvec, nm * sizeof *d->cvec);
+  if (!rc) rc = btw_ckpt_get(ctx, f, d->H, nm * nm * sizeof *d->H);
+  for (int l = 0; l < MAX_LAGS && !rc; l++) {
+    int have = 0;
+    rc = BTW_CKPT_GET(ctx, f, have);
+    if (!rc && have != (d->x_acc[l] != NULL)) rc = btw_fail(ctx, BTW_EINVAL, "checkpoint: deck wind lag states differ");
+    if (!rc && have) rc = btw_ckpt_get(ctx, f, d->x_acc[l], nm * sizeof *d->x_acc[l]);
+  }
+  return rc;
+}

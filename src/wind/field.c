@@ -454,3 +454,38 @@ int wind_field_foreach(btw_ctx *ctx, const btw_wind_field *cf, wind_series_cb cb
   btw_free(fu.tmp);
   return rc;
 }
+
+/* ---- checkpoint ----------------------------------------------------------------- */
+int wind_field_save(btw_ctx *ctx, const btw_wind_field *wf, FILE *f) {
+  int rc = btw_ckpt_tag(ctx, f, "wfield");
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, wf->n);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, wf->L);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, wf->seed);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, wf->windowed);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, wf->have_window);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, wf->w0);
+  return rc;
+}
+
+int wind_field_restore(btw_ctx *ctx, btw_wind_field *wf, FILE *f) {
+  size_t n = 0, L = 0, w0 = 0;
+  uint64_t seed = 0;
+  int windowed = 0, have = 0;
+  int rc = btw_ckpt_expect(ctx, f, "wfield");
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, n);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, L);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, seed);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, windowed);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, have);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, w0);
+  if (rc) return rc;
+  if (n != wf->n || L != wf->L || seed != wf->seed || windowed != wf->windowed || (windowed && w0 >= wf->L))
+    return btw_fail(ctx, BTW_EINVAL, "checkpoint: the wind field differs from the one checkpointed (%zu points, %zu "
+                                     "samples, seed %llu)", n, L, (unsigned long long)seed);
+  if (windowed && have && (!wf->have_window || wf->w0 != w0)) { /* the same window, regenerated */
+    wf->w0 = w0;
+    for (int c = 0; c < 2; c++) generate(wf, c, store_sink, NULL);
+    wf->have_window = 1;
+  }
+  return 0;
+}

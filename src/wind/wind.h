@@ -336,5 +336,12 @@ int btw_wind_vehicle_load(void *ud, int vehicle_id, int vtype_index, double t, d
                           double x_deck_m, double y_lateral_m, double speed_mps, double wrench[6]);
 int btw_wind_deck_force_hook(void *ud, double t, const double *q, const double *qd, double *f_modal);
 int btw_wind_deck_accept_hook(void *ud, double t, const double *q, const double *qd);
+/* Checkpoint (core.h): the deck's lag states of the last accepted step and
+ * the stored field window's position.  The field itself is not saved: it is
+ * a function of the parameters and the seed (FFTW_ESTIMATE plans), so the
+ * restore regenerates the window it had.  Restore into a wind created from
+ * the same parameters, seed, bridge and vTypes. */
+int btw_wind_save(btw_ctx *ctx, const btw_wind *w, FILE *f);
+int btw_wind_restore(btw_ctx *ctx, btw_wind *w, FILE *f);
 
 #endif /* BTW_WIND_H */

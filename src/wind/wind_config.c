@@ -298,3 +298,26 @@ int btw_wind_deck_accept_hook(void *ud, double t, const double *q, const double 
   btw_wind *w = ud;
   return w->deck ? btw_wind_deck_accept(w->deck, t, q, qd) : 0;
 }
+
+/* ---- checkpoint ----------------------------------------------------------------- */
+int btw_wind_save(btw_ctx *ctx, const btw_wind *w, FILE *f) {
+  int have_field = w->field != NULL, have_deck = w->deck != NULL;
+  int rc = btw_ckpt_tag(ctx, f, "wind");
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, have_field);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, have_deck);
+  if (!rc && have_field) rc = wind_field_save(ctx, w->field, f);
+  if (!rc && have_deck) rc = wind_deck_save(ctx, w->deck, f);
+  return rc;
+}
+
+int btw_wind_restore(btw_ctx *ctx, btw_wind *w, FILE *f) {
+  int have_field = 0, have_deck = 0;
+  int rc = btw_ckpt_expect(ctx, f, "wind");
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, have_field);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, have_deck);
+  if (!rc && (have_field != (w->field != NULL) || have_deck != (w->deck != NULL)))
+    rc = btw_fail(ctx, BTW_EINVAL, "checkpoint: the wind differs from the one checkpointed");
+  if (!rc && have_field) rc = wind_field_restore(ctx, w->field, f);
+  if (!rc && have_deck) rc = wind_deck_restore(ctx, w->deck, f);
+  return rc;
+}
