@@ -93,6 +93,8 @@ struct btw_sumo {
   }
   virtual void move_to(const std::string &id, const std::string &lane, double pos) = 0;
   virtual std::string vtype_param(const std::string &type, const std::string &key) = 0;
+  virtual void save_state(const std::string &path) = 0;
+  virtual void load_state(const std::string &path) = 0;
   // After a failed call: what the SUMO process said and how it ended ("" in
   // process, or while it runs).
   virtual std::string diagnose() { return ""; }
@@ -462,7 +464,9 @@ struct Backend : btw_sumo {
     cmd.insert(cmd.end(), {"-c", opt->sumocfg, "--step-length", num(opt->step_length_s),
                            "--time-to-teleport", "-1", "--no-step-log", "true",
                            "--collision.action", "warn", "--collision.check-junctions", "true",
-                           "--duration-log.disable", "true"});
+                           "--duration-log.disable", "true",
+                           // checkpoints (btw_sumo_save): the generators too, every digit
+                           "--save-state.rng", "true", "--save-state.precision", "17"});
     if (!opt->verbose) cmd.insert(cmd.end(), {"--no-warnings", "true", "--verbose", "false"});
     if (opt->collision_output) cmd.insert(cmd.end(), {"--collision-output", opt->collision_output});
     for (const char *const *a = opt->extra_args; a && *a; a++) cmd.push_back(*a);
@@ -564,6 +568,8 @@ struct Backend : btw_sumo {
       slot_of[id] = slot;
     } else {
       slot = it->second;
+      // a vehicle of a loaded state may be reported again: it is on the road already
+      if (std::find(active.begin(), active.end(), slot) != active.end()) return;
     }
     departed.push_back(slot);
     active.push_back(slot);
@@ -720,6 +726,26 @@ struct Backend : btw_sumo {
   std::string vtype_param(const std::string &type, const std::string &key) override {
     return S::VehicleType::getParameter(type, key);
   }
+#ifdef BTW_SUMO_TRACI
+  void save_state(const std::string &) override {
+    throw std::runtime_error("checkpoints need SUMO in process (not --traci/--gui)");
+  }
+  void load_state(const std::string &) override {
+    throw std::runtime_error("checkpoints need SUMO in process (not --traci/--gui)");
+  }
+#else
+  void save_state(const std::string &path) override { S::Simulation::saveState(path); }
+  void load_state(const std::string &path) override {
+    QuietStart quiet(false);
+    try {
+      S::Simulation::loadState(path);
+    } catch (const std::exception &e) {
+      std::string said = quiet.finish();
+      throw std::runtime_error(std::string(e.what()) + (said.empty() ? "" : " (" + said + ")"));
+    }
+    quiet.finish();
+  }
+#endif
 };
 
 btw_sumo *create() { return new Backend(); }
@@ -878,6 +904,117 @@ double btw_sumo_time(const btw_sumo *s) { return s->time; }
 
 int btw_sumo_poll(btw_ctx *ctx, btw_sumo *s, btw_sumo_state *st) {
   BTW_TRY(ctx, s, "reading vehicle states", s->poll(st))
+}
+
+int btw_sumo_set_speed(btw_ctx *ctx, btw_sumo *s, int slot, double speed) {
+  BTW_TRY(ctx, s, "setting a speed", s->set_speed(s->slot_ids.at((size_t)slot), speed))
+}
+
+// The checkpoint's SUMO part: the state file's bytes, then the slot map and
+// the last step's events (sumo_api.h).
+static void put(std::FILE *f, const void *p, size_t n) {
+  if (n && std::fwrite(p, 1, n, f) != n) throw std::runtime_error("writing the checkpoint failed");
+}
+static void get(std::FILE *f, void *p, size_t n) {
+  if (n && std::fread(p, 1, n, f) != n) throw std::runtime_error("checkpoint truncated or corrupt");
+}
+static void put_ints(std::FILE *f, const std::vector<int> &v) {
+  size_t n = v.size();
+  put(f, &n, sizeof n);
+  put(f, v.data(), n * sizeof(int));
+}
+static void get_ints(std::FILE *f, std::vector<int> &v, size_t max) {
+  size_t n = 0;
+  get(f, &n, sizeof n);
+  if (n > max) throw std::runtime_error("checkpoint corrupt (SUMO slots)");
+  v.resize(n);
+  get(f, v.data(), n * sizeof(int));
+}
+
+int btw_sumo_save(btw_ctx *ctx, btw_sumo *s, const char *path, FILE *f) {
+  BTW_TRY(ctx, s, "saving the state", {
+    s->save_state(path);
+    std::FILE *in = std::fopen(path, "rb");
+    if (!in) throw std::runtime_error(std::string("cannot read the state file '") + path + "'");
+    std::string text;
+    char buf[65536];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) text.append(buf, n);
+    bool bad = std::ferror(in) != 0;
+    std::fclose(in);
+    std::remove(path);
+    if (bad) throw std::runtime_error(std::string("cannot read the state file '") + path + "'");
+    size_t len = text.size();
+    put(f, "sumo\0\0\0\0", 8);
+    put(f, &len, sizeof len);
+    put(f, text.data(), len);
+    size_t ns = s->slot_ids.size();
+    put(f, &ns, sizeof ns);
+    for (const std::string &id : s->slot_ids) {
+      size_t l = id.size();
+      put(f, &l, sizeof l);
+      put(f, id.data(), l);
+    }
+    put_ints(f, s->slot_vtype);
+    put_ints(f, s->active);
+    put_ints(f, s->departed);
+    int ev[3] = {s->arrived_last, s->collisions_last, s->teleports_last};
+    put(f, ev, sizeof ev);
+    put(f, &s->time, sizeof s->time);
+  })
+}
+
+int btw_sumo_load(btw_ctx *ctx, btw_sumo *s, const char *path, FILE *f) {
+  BTW_TRY(ctx, s, "loading the checkpointed state", {
+    char tag[8];
+    get(f, tag, 8);
+    if (std::memcmp(tag, "sumo\0\0\0\0", 8)) throw std::runtime_error("checkpoint corrupt (no SUMO section)");
+    size_t len = 0;
+    get(f, &len, sizeof len);
+    if (len > ((size_t)1 << 34)) throw std::runtime_error("checkpoint corrupt (SUMO state size)");
+    std::string text(len, '\0');
+    get(f, &text[0], len);
+    std::FILE *out = std::fopen(path, "wb");
+    if (!out) throw std::runtime_error(std::string("cannot write the state file '") + path + "'");
+    bool bad = std::fwrite(text.data(), 1, len, out) != len;
+    bad |= std::fclose(out) != 0;
+    if (bad) {
+      std::remove(path);
+      throw std::runtime_error(std::string("cannot write the state file '") + path + "'");
+    }
+    try {
+      s->load_state(path);
+    } catch (...) {
+      std::remove(path);
+      throw;
+    }
+    std::remove(path);
+    size_t ns = 0;
+    get(f, &ns, sizeof ns);
+    if (ns > 100000000) throw std::runtime_error("checkpoint corrupt (SUMO slots)");
+    s->slot_ids.clear();
+    s->slot_of.clear();
+    for (size_t k = 0; k < ns; k++) {
+      size_t l = 0;
+      get(f, &l, sizeof l);
+      if (l > 4096) throw std::runtime_error("checkpoint corrupt (SUMO vehicle id)");
+      std::string id(l, '\0');
+      get(f, &id[0], l);
+      s->slot_of[id] = (int)k;
+      s->slot_ids.push_back(id);
+    }
+    get_ints(f, s->slot_vtype, ns);
+    get_ints(f, s->active, ns);
+    get_ints(f, s->departed, ns);
+    int ev[3];
+    get(f, ev, sizeof ev);
+    s->arrived_last = ev[0], s->collisions_last = ev[1], s->teleports_last = ev[2];
+    get(f, &s->time, sizeof s->time);
+    for (int v : s->slot_vtype)
+      if (v < 0 || (size_t)v >= s->vtype_ids.size()) throw std::runtime_error("checkpoint corrupt (SUMO vType)");
+    for (int a : s->active)
+      if (a < 0 || (size_t)a >= ns) throw std::runtime_error("checkpoint corrupt (SUMO active list)");
+  })
 }
 
 size_t btw_sumo_departed(const btw_sumo *s, const int **slots) {

@@ -106,6 +106,18 @@ int btw_sumo_poll(btw_ctx *ctx, btw_sumo *s, btw_sumo_state *st);
 /* Vehicles inserted by SUMO flows that departed in the last step. */
 size_t btw_sumo_departed(const btw_sumo *s, const int **slots);
 
+/* Checkpoint (core.h): SUMO's whole state — vehicles, routes and, with
+ * --save-state.rng (always given), its random generators, at full
+ * precision (--save-state.precision 17) — through libsumo's
+ * simulation.saveState into the scratch file `path`, copied into f with the
+ * slot map; load reads it back with simulation.loadState (replacing the
+ * simulation's vehicles) and restores the map.  The vehicles' TraCI
+ * controls (speed mode, set speeds) are not part of SUMO's state: the
+ * caller re-applies them.  libsumo only (BTW_EINVAL with libtraci). */
+int btw_sumo_save(btw_ctx *ctx, btw_sumo *s, const char *path, FILE *f);
+int btw_sumo_load(btw_ctx *ctx, btw_sumo *s, const char *path, FILE *f);
+int btw_sumo_set_speed(btw_ctx *ctx, btw_sumo *s, int slot, double speed);
+
 /* Where Debian's package puts SUMO's data.  SUMO reads SUMO_HOME (for its
  * schemas); the library never sets it (the environment is the program's):
  * btwsim's main() sets it to this when unset, a library user should too. */

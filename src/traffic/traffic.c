@@ -781,3 +781,76 @@ int btw_traffic_demand_short(const btw_traffic *t, int lane) {
                     BTW_DEMAND_TOL_PER_SOURCE * (double)btw_scenario_flows_on(&t->scn, lane));
   return (double)inserted < asked - tol;
 }
+
+/* ---- checkpoint ----------------------------------------------------------------- */
+int btw_traffic_save(btw_ctx *ctx, btw_traffic *t, const char *scratch_path, FILE *f) {
+  const size_t n = t->frame.n, sc = t->slot_cap;
+  int rc = btw_ckpt_tag(ctx, f, "traffic");
+  if (!rc) rc = btw_sumo_save(ctx, t->sumo, scratch_path, f);
+  if (!rc) rc = btw_rng_save(ctx, f, t->rng);
+  if (!rc) rc = btw_rng_save(ctx, f, t->rng_place);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, sc);
+  int *const ints[] = {t->slot_v, t->slot_vprev, t->slot_expect_front, t->slot_controlled, t->slot_cmd};
+  for (size_t k = 0; k < sizeof ints / sizeof *ints && !rc; k++) rc = btw_ckpt_put(ctx, f, ints[k], sc * sizeof(int));
+  if (!rc) rc = btw_ckpt_put(ctx, f, t->slot_speed_mps, sc * sizeof(double));
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, t->frame);
+  int *const vints[] = {t->lane, t->front, t->v, t->vprev, t->len, t->vclass, t->id};
+  for (size_t k = 0; k < sizeof vints / sizeof *vints && !rc; k++) rc = btw_ckpt_put(ctx, f, vints[k], n * sizeof(int));
+  double *const vd[] = {t->s_m, t->v_mps, t->a_mps2};
+  for (size_t k = 0; k < sizeof vd / sizeof *vd && !rc; k++) rc = btw_ckpt_put(ctx, f, vd[k], n * sizeof(double));
+  if (!rc) rc = btw_ckpt_put(ctx, f, t->changed, n);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, t->rule_step);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, t->sub);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, t->collisions);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, t->teleports);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, t->changes);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, t->started);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, t->inserted);
+  return rc;
+}
+
+int btw_traffic_restore(btw_ctx *ctx, btw_traffic *t, const char *scratch_path, FILE *f) {
+  size_t sc = 0;
+  int rc = btw_ckpt_expect(ctx, f, "traffic");
+  if (!rc) rc = btw_sumo_load(ctx, t->sumo, scratch_path, f);
+  if (!rc) rc = btw_rng_restore(ctx, f, t->rng);
+  if (!rc) rc = btw_rng_restore(ctx, f, t->rng_place);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, sc);
+  if (!rc && sc > 100000000) return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt traffic (%zu slots)", sc);
+  if (!rc) rc = ensure_slots(ctx, t, sc);
+  int *const ints[] = {t->slot_v, t->slot_vprev, t->slot_expect_front, t->slot_controlled, t->slot_cmd};
+  for (size_t k = 0; k < sizeof ints / sizeof *ints && !rc; k++) rc = btw_ckpt_get(ctx, f, ints[k], sc * sizeof(int));
+  if (!rc) rc = btw_ckpt_get(ctx, f, t->slot_speed_mps, sc * sizeof(double));
+  btw_traffic_frame fr;
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, fr);
+  if (!rc && fr.n > t->cap) return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt traffic (%zu vehicles)", fr.n);
+  const size_t n = fr.n;
+  int *const vints[] = {t->lane, t->front, t->v, t->vprev, t->len, t->vclass, t->id};
+  for (size_t k = 0; k < sizeof vints / sizeof *vints && !rc; k++) rc = btw_ckpt_get(ctx, f, vints[k], n * sizeof(int));
+  double *const vd[] = {t->s_m, t->v_mps, t->a_mps2};
+  for (size_t k = 0; k < sizeof vd / sizeof *vd && !rc; k++) rc = btw_ckpt_get(ctx, f, vd[k], n * sizeof(double));
+  if (!rc) rc = btw_ckpt_get(ctx, f, t->changed, n);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, t->rule_step);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, t->sub);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, t->collisions);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, t->teleports);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, t->changes);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, t->started);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, t->inserted);
+  if (rc) return rc;
+  t->frame = (btw_traffic_frame){.t_s = fr.t_s, .rule_step = fr.rule_step, .warming_up = fr.warming_up,
+                                 .at_rule_step = fr.at_rule_step, .n = n, .id = t->id, .vclass = t->vclass,
+                                 .lane = t->lane, .s_m = t->s_m, .v_mps = t->v_mps, .a_mps2 = t->a_mps2,
+                                 .len_cells = t->len};
+  /* the TraCI controls SUMO's state does not keep, in slot order */
+  for (size_t slot = 0; slot < sc && !rc; slot++) {
+    if (!t->slot_controlled[slot]) continue;
+    int on_road = 0;
+    for (size_t i = 0; i < n && !on_road; i++) on_road = t->id[i] == (int)slot;
+    if (!on_road) continue;
+    rc = btw_sumo_take_control(ctx, t->sumo, (int)slot);
+    if (!rc && t->slot_cmd[slot] >= 0)
+      rc = btw_sumo_set_speed(ctx, t->sumo, (int)slot, t->slot_cmd[slot] * t->cfg.cell_m);
+  }
+  return rc;
+}

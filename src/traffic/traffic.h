@@ -162,6 +162,15 @@ void btw_traffic_demand(const btw_traffic *t, int lane, double *asked, long *ins
 int btw_traffic_demand_short(const btw_traffic *t, int lane);
 #define BTW_DEMAND_TOL_SHARE 0.02
 #define BTW_DEMAND_TOL_PER_SOURCE 2.0
+/* Checkpoint (core.h), between steps: SUMO's state (btw_sumo_save, through
+ * the scratch file `scratch_path`, removed again), the rule's random
+ * streams' positions, every vehicle's rule state (speeds, expected cell,
+ * the speed last sent to SUMO), the last frame and the counters.  Restore
+ * into traffic created from the same configuration and seed; it loads
+ * SUMO's state and gives every controlled vehicle its TraCI controls and
+ * set speed again (SUMO's state does not hold them). */
+int btw_traffic_save(btw_ctx *ctx, btw_traffic *t, const char *scratch_path, FILE *f);
+int btw_traffic_restore(btw_ctx *ctx, btw_traffic *t, const char *scratch_path, FILE *f);
 /* SUMO's collision and teleport counts since the start. */
 long btw_traffic_collisions(const btw_traffic *t);
 long btw_traffic_teleports(const btw_traffic *t);
