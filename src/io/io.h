@@ -71,6 +71,40 @@ int btw_outdir_commit(btw_ctx *ctx, btw_outdir *od);
 void btw_outdir_abort(btw_outdir *od, const char *reason);
 const char *btw_outdir_final_path(const btw_outdir *od);
 
+/* ---- checkpoints (btwsim run --resume) ---------------------------------- */
+/* Write checkpoint `name` atomically: `write` fills DIR.partial/name.tmp,
+ * which is flushed, fsync'ed and renamed over DIR.partial/name (then the
+ * folder is fsync'ed), so the file named `name` is always a whole
+ * checkpoint.  Both names must have been listed (btw_outdir_path_of) — at a
+ * fixed point of the run, so the MANIFEST does not depend on when the
+ * checkpoints happen. */
+typedef int (*btw_outdir_writer)(btw_ctx *ctx, void *ud, FILE *f);
+int btw_outdir_checkpoint(btw_ctx *ctx, btw_outdir *od, const char *name, btw_outdir_writer write, void *ud);
+/* Into a checkpoint being written: every file the folder has open, with its
+ * byte length now (after a flush), and the MANIFEST's length. */
+int btw_outdir_save_lengths(btw_ctx *ctx, btw_outdir *od, FILE *f);
+/* Take up DIR.partial again (DIR given as for open, or with ".partial"):
+ * it must be a btwsim folder no running btwsim holds; it is locked and
+ * nothing in it is changed yet.  BTW_EINVAL "... cannot be resumed: WHY"
+ * otherwise (DIR complete already, no DIR.partial, not btwsim's, locked). */
+int btw_outdir_resume(btw_ctx *ctx, const char *path, const btw_provenance *prov, btw_outdir **out);
+/* DIR.partial/name opened for reading (NULL with BTW_EINVAL when absent). */
+FILE *btw_outdir_read_checkpoint(btw_ctx *ctx, btw_outdir *od, const char *name);
+/* From a checkpoint, after btw_outdir_save_lengths's block: files listed
+ * after the checkpoint was written are removed, the MANIFEST and every
+ * saved file are cut to their lengths and opened for appending (the folder
+ * owns them again: btw_outdir_reopened gives a file's stream), FAILED says
+ * again that the run has not finished. */
+int btw_outdir_restore_lengths(btw_ctx *ctx, btw_outdir *od, FILE *f);
+FILE *btw_outdir_reopened(btw_outdir *od, const char *name);
+/* Unlock and forget a resumed folder that was not restored, changing
+ * nothing in it.  Frees od (accepts NULL). */
+void btw_outdir_release(btw_outdir *od);
+/* Remove DIR.partial/name, a file the folder listed and does not hold open
+ * (e.g. the last checkpoint, before the commit); 0 when absent. */
+int btw_outdir_remove(btw_ctx *ctx, btw_outdir *od, const char *name);
+const char *btw_outdir_partial_path(const btw_outdir *od);
+
 /* Write the provenance header to any stream (e.g. stdout tables). */
 void btw_provenance_write(FILE *f, const btw_provenance *prov);
 

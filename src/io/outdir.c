@@ -519,3 +519,259 @@ void btw_outdir_abort(btw_outdir *od, const char *reason) {
 }
 
 const char *btw_outdir_final_path(const btw_outdir *od) { return od->final_path; }
+
+/* ---- checkpoints ------------------------------------------------------------ */
+const char *btw_outdir_partial_path(const btw_outdir *od) { return od->partial_path; }
+
+int btw_outdir_checkpoint(btw_ctx *ctx, btw_outdir *od, const char *name, btw_outdir_writer write, void *ud) {
+  char *path = btw_strdup_printf(ctx, "%s/%s", od->partial_path, name);
+  char *tmp = btw_strdup_printf(ctx, "%s/%s.tmp", od->partial_path, name);
+  int rc = path && tmp ? 0 : BTW_ENOMEM;
+  int fd = -1;
+  FILE *f = NULL;
+  if (!rc) {
+    fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
+    if (fd < 0 || !(f = fdopen(fd, "wb"))) {
+      rc = btw_fail(ctx, BTW_EIO, "cannot write the checkpoint '%s': %s", tmp, strerror(errno));
+      if (fd >= 0) close(fd);
+    }
+  }
+  if (!rc) rc = write(ctx, ud, f);
+  if (f) {
+    errno = 0;
+    int bad = fflush(f) != 0 || ferror(f) || fsync(fileno(f)) != 0;
+    int err = errno;
+    bad |= fclose(f) != 0;
+    if (bad && !rc) rc = btw_fail(ctx, BTW_EIO, "writing the checkpoint '%s' failed: %s", tmp,
+                                  err ? strerror(err) : "disk full?");
+  }
+  if (!rc && rename(tmp, path) != 0)
+    rc = btw_fail(ctx, BTW_EIO, "cannot move '%s' to '%s': %s", tmp, path, strerror(errno));
+  if (!rc) { /* the rename itself on disk */
+    int dfd = open(od->partial_path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) fsync(dfd), close(dfd);
+  }
+  if (rc && tmp) unlink(tmp);
+  free(path);
+  free(tmp);
+  return rc;
+}
+
+int btw_outdir_save_lengths(btw_ctx *ctx, btw_outdir *od, FILE *f) {
+  int rc = btw_outdir_check(ctx, od);
+  if (!rc && fflush(od->manifest) != 0) {
+    note_failure(od, MANIFEST_NAME, errno);
+    rc = fail_write(ctx, od);
+  }
+  long long mlen = rc ? -1 : (long long)ftello(od->manifest);
+  if (!rc) rc = btw_ckpt_tag(ctx, f, "outdir");
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, mlen);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, od->n_files);
+  for (int i = 0; i < od->n_files && !rc; i++) {
+    size_t l = strlen(od->names[i]);
+    long long len = (long long)ftello(od->files[i]);
+    if (len < 0) return btw_fail(ctx, BTW_EIO, "cannot tell the length of '%s/%s': %s", od->partial_path,
+                                 od->names[i], strerror(errno));
+    rc = BTW_CKPT_PUT(ctx, f, l);
+    if (!rc) rc = btw_ckpt_put(ctx, f, od->names[i], l);
+    if (!rc) rc = BTW_CKPT_PUT(ctx, f, len);
+  }
+  return rc;
+}
+
+void btw_outdir_release(btw_outdir *od) {
+  if (!od) return;
+  for (int i = 0; i < od->n_files; i++) fclose(od->files[i]), free(od->names[i]);
+  od->n_files = 0;
+  free_od(od);
+}
+
+int btw_outdir_resume(btw_ctx *ctx, const char *path, const btw_provenance *prov, btw_outdir **out) {
+  *out = NULL;
+  btw_outdir *od = btw_calloc(ctx, 1, sizeof *od);
+  if (!od) return ctx->status;
+  od->failed_fd = -1;
+  od->final_path = strdup(path ? path : "");
+  if (od->final_path) {
+    strip_slashes(od->final_path);
+    size_t n = strlen(od->final_path), k = strlen(".partial");
+    if (n > k && !strcmp(od->final_path + n - k, ".partial")) od->final_path[n - k] = '\0';
+  }
+  od->partial_path = od->final_path ? btw_strdup_printf(ctx, "%s.partial", od->final_path) : NULL;
+  od->config_copy = dup_or_null(prov->config_text);
+  od->study_copy = dup_or_null(prov->study_file);
+  od->command_copy = dup_or_null(prov->command);
+  od->prov = (btw_provenance){od->command_copy, od->study_copy, od->config_copy, prov->seed};
+  int rc = 0;
+  struct stat st;
+  if (!od->final_path || !od->partial_path) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
+  if (!rc) rc = check_name(ctx, od->final_path);
+  if (!rc && lstat(od->final_path, &st) == 0)
+    rc = btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: it is complete already", od->final_path);
+  if (!rc && lstat(od->partial_path, &st) != 0)
+    rc = btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: there is no '%s'", od->final_path, od->partial_path);
+  if (!rc && (!S_ISDIR(st.st_mode) || protected_folder(od->partial_path)))
+    rc = btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: not a btwsim output folder", od->partial_path);
+  if (!rc) {
+    listing l = {0};
+    int m = read_manifest(od->partial_path, &l);
+    listing_free(&l);
+    if (m < 0) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
+    else if (m == 2)
+      rc = btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: another btwsim run is writing it", od->partial_path);
+    else if (m > 0)
+      rc = btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: it holds no btwsim MANIFEST", od->partial_path);
+  }
+  if (!rc) {
+    char *mpath = btw_strdup_printf(ctx, "%s/" MANIFEST_NAME, od->partial_path);
+    int fd = mpath ? open(mpath, O_RDWR | O_NOFOLLOW | O_CLOEXEC) : -1;
+    if (fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      close(fd);
+      fd = -1;
+      rc = btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: another btwsim run is writing it", od->partial_path);
+    } else if (fd < 0 || !(od->manifest = fdopen(fd, "r+"))) {
+      if (fd >= 0) close(fd);
+      rc = btw_fail(ctx, BTW_EIO, "cannot open '%s': %s", mpath ? mpath : od->partial_path, strerror(errno));
+    }
+    free(mpath);
+  }
+  if (rc) {
+    free_od(od);
+    return rc;
+  }
+  *out = od;
+  return 0;
+}
+
+FILE *btw_outdir_read_checkpoint(btw_ctx *ctx, btw_outdir *od, const char *name) {
+  char *path = btw_strdup_printf(ctx, "%s/%s", od->partial_path, name);
+  if (!path) return NULL;
+  int fd = open(path, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  FILE *f = fd >= 0 ? fdopen(fd, "rb") : NULL;
+  if (!f) {
+    btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: no checkpoint '%s' (%s): the run was stopped before its "
+                              "first checkpoint, or ran without checkpoints",
+             od->partial_path, name, strerror(errno));
+    if (fd >= 0) close(fd);
+  }
+  free(path);
+  return f;
+}
+
+/* Open DIR.partial/name (which must be a regular file), cut it to len bytes,
+ * position at its end. */
+static FILE *reopen_cut(btw_ctx *ctx, btw_outdir *od, const char *name, long long len) {
+  char *path = btw_strdup_printf(ctx, "%s/%s", od->partial_path, name);
+  if (!path) return NULL;
+  struct stat st;
+  int fd = open(path, O_RDWR | O_NOFOLLOW | O_CLOEXEC);
+  FILE *f = NULL;
+  if (fd < 0 || fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size < len)
+    btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: '%s' is %s", od->partial_path, name,
+             fd < 0 ? strerror(errno) : "shorter than at the checkpoint");
+  else if (ftruncate(fd, (off_t)len) != 0 || lseek(fd, 0, SEEK_END) < 0 || !(f = fdopen(fd, "r+")))
+    btw_fail(ctx, BTW_EIO, "cannot cut '%s' back to its checkpointed length: %s", path, strerror(errno));
+  else if (fseeko(f, 0, SEEK_END) != 0) {
+    btw_fail(ctx, BTW_EIO, "cannot append to '%s': %s", path, strerror(errno));
+    fclose(f);
+    f = NULL, fd = -1;
+  }
+  if (!f && fd >= 0) close(fd);
+  free(path);
+  return f;
+}
+
+int btw_outdir_restore_lengths(btw_ctx *ctx, btw_outdir *od, FILE *f) {
+  long long mlen = -1;
+  int n = 0;
+  int rc = btw_ckpt_expect(ctx, f, "outdir");
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, mlen);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, n);
+  if (!rc && (n < 0 || n > MAX_FILES || mlen < (long long)strlen(MANIFEST_SIGNATURE)))
+    return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt output folder section");
+  char names[MAX_FILES][MAX_NAME + 1];
+  long long lens[MAX_FILES];
+  for (int i = 0; i < n && !rc; i++) {
+    size_t l = 0;
+    rc = BTW_CKPT_GET(ctx, f, l);
+    if (!rc && l > MAX_NAME) return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt output folder section");
+    if (!rc) rc = btw_ckpt_get(ctx, f, names[i], l);
+    names[i][rc ? 0 : l] = '\0';
+    if (!rc) rc = BTW_CKPT_GET(ctx, f, lens[i]);
+    if (!rc && (!plain_name(names[i]) || lens[i] < 0))
+      return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt output folder section");
+  }
+  if (rc) return rc;
+  /* the files listed after the checkpoint: created after it, gone with it */
+  struct stat st;
+  if (fstat(fileno(od->manifest), &st) != 0 || st.st_size < mlen)
+    return btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: its MANIFEST is shorter than at the checkpoint",
+                    od->partial_path);
+  size_t extra = (size_t)(st.st_size - mlen);
+  char *tail = malloc(extra + 1);
+  if (!tail) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
+  if (fseeko(od->manifest, (off_t)mlen, SEEK_SET) != 0 || fread(tail, 1, extra, od->manifest) != extra) {
+    free(tail);
+    return btw_fail(ctx, BTW_EIO, "cannot read '%s/" MANIFEST_NAME "': %s", od->partial_path, strerror(errno));
+  }
+  tail[extra] = '\0';
+  for (char *s = tail, *nl; !rc && *s; s = nl + 1) {
+    if (!(nl = strchr(s, '\n'))) break;
+    *nl = '\0';
+    int held = !strcmp(s, FAILED_NAME);
+    for (int i = 0; i < n; i++) held |= !strcmp(s, names[i]);
+    if (plain_name(s) && !held) {
+      char *p = btw_strdup_printf(ctx, "%s/%s", od->partial_path, s);
+      if (!p) rc = BTW_ENOMEM;
+      else if (unlink(p) != 0 && errno != ENOENT)
+        rc = btw_fail(ctx, BTW_EIO, "cannot remove '%s': %s", p, strerror(errno));
+      free(p);
+    }
+  }
+  free(tail);
+  if (rc) return rc;
+  if (fflush(od->manifest) != 0 || ftruncate(fileno(od->manifest), (off_t)mlen) != 0 ||
+      fseeko(od->manifest, 0, SEEK_END) != 0)
+    return btw_fail(ctx, BTW_EIO, "cannot cut '%s/" MANIFEST_NAME "' back: %s", od->partial_path, strerror(errno));
+  for (int i = 0; i < n; i++) {
+    FILE *g = reopen_cut(ctx, od, names[i], lens[i]);
+    char *copy = g ? strdup(names[i]) : NULL;
+    if (!copy) {
+      if (g) fclose(g);
+      return ctx->status ? ctx->status : btw_fail(ctx, BTW_ENOMEM, "out of memory");
+    }
+    od->files[od->n_files] = g;
+    od->names[od->n_files++] = copy;
+  }
+  /* FAILED: not finished, again (it keeps the space it had) */
+  char *fpath = btw_strdup_printf(ctx, "%s/" FAILED_NAME, od->partial_path);
+  if (!fpath) return BTW_ENOMEM;
+  od->failed_fd = open(fpath, O_WRONLY | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
+  free(fpath);
+  if (od->failed_fd < 0) return btw_fail(ctx, BTW_EIO, "cannot write '%s/" FAILED_NAME "': %s", od->partial_path,
+                                         strerror(errno));
+  char text[160];
+  int len = snprintf(text, sizeof text,
+                     "btwsim has not finished this run (process %ld, resumed): it is still running, or it "
+                     "was killed before it could say why\n", (long)getpid());
+  if (pwrite(od->failed_fd, text, (size_t)len, 0) != len || ftruncate(od->failed_fd, len) != 0)
+    return btw_fail(ctx, BTW_EIO, "cannot write '%s/" FAILED_NAME "': %s", od->partial_path, strerror(errno));
+  return 0;
+}
+
+FILE *btw_outdir_reopened(btw_outdir *od, const char *name) {
+  for (int i = 0; i < od->n_files; i++)
+    if (!strcmp(od->names[i], name)) return od->files[i];
+  return NULL;
+}
+
+int btw_outdir_remove(btw_ctx *ctx, btw_outdir *od, const char *name) {
+  if (!plain_name(name) || btw_outdir_reopened(od, name))
+    return btw_fail(ctx, BTW_EINTERNAL, "output file '%s' cannot be removed", name);
+  char *p = btw_strdup_printf(ctx, "%s/%s", od->partial_path, name);
+  if (!p) return BTW_ENOMEM;
+  int rc = 0;
+  if (unlink(p) != 0 && errno != ENOENT) rc = btw_fail(ctx, BTW_EIO, "cannot remove '%s': %s", p, strerror(errno));
+  free(p);
+  return rc;
+}
