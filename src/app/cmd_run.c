@@ -19,11 +19,13 @@
  * traffic's road and the deck ends where the edge ends, the road's
  * roughness has the road's length and lanes, dt divides SUMO's step.
  */
-#define _POSIX_C_SOURCE 200809L
+#define _XOPEN_SOURCE 700
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "app.h"
 #include "io.h"
@@ -35,6 +37,11 @@
 #include "wind.h"
 
 #define MAX_SEAT_IDS 32
+#define RUN_CHECKPOINT_DEFAULT_S 300.0 /* wall s */
+#define CKPT_NAME "checkpoint"
+#define CKPT_TMP "checkpoint.tmp"
+#define CKPT_SUMO "checkpoint.sumo.xml"
+
 
 /* The wind's hooks on the solver's clock: the field's time starts with the
  * dynamics (t0), the solver's is SUMO's; each vehicle's last wrench is kept
@@ -104,7 +111,24 @@ typedef struct run_job {
   double *f_s, *f_e;
   size_t cap_f;
   double time_traffic, time_kin, time_solver, time_record; /* wall s, for --verbose and summary.json */
+  /* the loop's own state (saved in a checkpoint) */
+  double t0, t_end;
+  int started;
+  /* checkpoints (docs/checkpoint.md) */
+  double ckpt_every;         /* wall s between checkpoints, 0: none */
+  int ckpt_on;               /* they are written (every > 0, SUMO in process) */
+  int resumed;               /* the run goes on from a checkpoint: the loop starts inside advance_to */
+  double ckpt_last;          /* wall clock of the last one (or of the start) */
+  double ckpt_cost;          /* wall s spent writing them */
+  long ckpt_count;
+  double wall_before;        /* wall s of the runs before the resume */
+  double ckpt_last_start;    /* wall clock when this process's run began */
+  uint64_t cfg_hash;         /* of the effective configuration */
+  const btw_cli *cli;
+  const char *study_text;    /* the study as the provenance names it */
 } run_job;
+
+static int checkpoint_now(run_job *j);
 
 /* ---- the <run> section -------------------------------------------------------- */
 static int read_run(run_job *j) {
@@ -132,6 +156,9 @@ static int read_run(run_job *j) {
       (rc = btw_cfg_enum(ctx, cfg, n, "drivingAcceleration", onoff, 0, &drive_off)) ||
       (rc = btw_cfg_double(ctx, cfg, n, "airborneWarning", 0.01, 0, 1, &j->air_warn)))
     return rc;
+  /* wall-clock seconds between checkpoints (docs/checkpoint.md: the
+   * default keeps their cost on the paper-scale run far below 1 %) */
+  if ((rc = btw_cfg_double(ctx, cfg, n, "checkpoint", RUN_CHECKPOINT_DEFAULT_S, 0, 1e7, &j->ckpt_every))) return rc;
   /* one thread by default: on the project's 2-vCPU machine two were slower
    * (docs/run.md, "Threads") */
   if ((rc = btw_cfg_long(ctx, cfg, n, "threads", 1, 1, 64, &j->threads))) return rc;
@@ -482,6 +509,189 @@ static int setup_wind(run_job *j) {
   return 0;
 }
 
+/* ---- checkpoints (docs/checkpoint.md) --------------------------------------------- */
+/* The file: a head (magic, format, btwsim's version, the machine's type
+ * sizes, the hash of the effective configuration, and the study, --set and
+ * --seed the run was started with, so `--resume DIR` alone can load them
+ * again), the output files' lengths (io.h), the loop's own state and the
+ * fleet, then each module's section (traffic with SUMO's state, kinematics,
+ * solver, wind, recorder) and an end tag. */
+#define CKPT_MAGIC "BTWCKPT"
+#define CKPT_FORMAT 1u
+
+typedef struct ckpt_head {
+  uint32_t format, sizes;
+  uint64_t hash;
+  char *version, *study, *study_abs;
+  size_t n_sets;
+  char **sets;
+  int have_seed;
+  uint64_t seed;
+} ckpt_head;
+
+static uint32_t type_sizes(void) {
+  return (uint32_t)(sizeof(long) | sizeof(size_t) << 8 | sizeof(double) << 16 | sizeof(int) << 24);
+}
+
+static int put_str(btw_ctx *ctx, FILE *f, const char *t) {
+  size_t l = t ? strlen(t) : 0;
+  int rc = BTW_CKPT_PUT(ctx, f, l);
+  return rc ? rc : btw_ckpt_put(ctx, f, t, l);
+}
+static int get_str(btw_ctx *ctx, FILE *f, char **out) {
+  size_t l = 0;
+  *out = NULL;
+  int rc = BTW_CKPT_GET(ctx, f, l);
+  if (rc) return rc;
+  if (l > 65536) return btw_fail(ctx, BTW_EINVAL, "checkpoint: truncated or corrupt (a string of %zu bytes)", l);
+  if (!(*out = btw_calloc(ctx, l + 1, 1))) return BTW_ENOMEM;
+  return btw_ckpt_get(ctx, f, *out, l);
+}
+
+static void head_clear(ckpt_head *h) {
+  btw_free(h->version), btw_free(h->study), btw_free(h->study_abs);
+  for (size_t i = 0; i < h->n_sets && h->sets; i++) btw_free(h->sets[i]);
+  btw_free(h->sets);
+  memset(h, 0, sizeof *h);
+}
+
+static int head_write(btw_ctx *ctx, FILE *f, const run_job *j) {
+  const btw_cli *cli = j->cli;
+  char *abs = j->study_text ? realpath(j->study_text, NULL) : NULL;
+  uint32_t format = CKPT_FORMAT, sizes = type_sizes();
+  uint64_t seed = cli->seed;
+  int rc = btw_ckpt_put(ctx, f, CKPT_MAGIC, 8);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, format);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, sizes);
+  if (!rc) rc = put_str(ctx, f, btw_version());
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, j->cfg_hash);
+  if (!rc) rc = put_str(ctx, f, j->study_text);
+  if (!rc) rc = put_str(ctx, f, abs ? abs : j->study_text);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, cli->n_sets);
+  for (size_t i = 0; i < cli->n_sets && !rc; i++) rc = put_str(ctx, f, cli->sets[i]);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, cli->have_seed);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, seed);
+  free(abs);
+  return rc;
+}
+
+/* Read and check the head: this program's format, version and type sizes
+ * (the rest of the file is raw memory). */
+static int head_read(btw_ctx *ctx, FILE *f, const char *where, ckpt_head *h) {
+  char magic[8];
+  memset(h, 0, sizeof *h);
+  int rc = btw_ckpt_get(ctx, f, magic, 8);
+  if (rc || memcmp(magic, CKPT_MAGIC, 8))
+    return btw_fail(ctx, BTW_EINVAL, "%s is not a btwsim checkpoint", where);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, h->format);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, h->sizes);
+  if (!rc) rc = get_str(ctx, f, &h->version);
+  if (rc) return rc;
+  if (h->format != CKPT_FORMAT || h->sizes != type_sizes() || strcmp(h->version, btw_version()))
+    return btw_fail(ctx, BTW_EINVAL, "%s was written by btwsim %s (checkpoint format %u): this is btwsim %s; resume "
+                                     "it with that version", where, h->version, h->format, btw_version());
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, h->hash);
+  if (!rc) rc = get_str(ctx, f, &h->study);
+  if (!rc) rc = get_str(ctx, f, &h->study_abs);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, h->n_sets);
+  if (!rc && h->n_sets > 10000) return btw_fail(ctx, BTW_EINVAL, "checkpoint: truncated or corrupt");
+  if (!rc && !(h->sets = btw_calloc(ctx, h->n_sets + 1, sizeof *h->sets))) rc = BTW_ENOMEM;
+  for (size_t i = 0; i < h->n_sets && !rc; i++) rc = get_str(ctx, f, &h->sets[i]);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, h->have_seed);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, h->seed);
+  return rc;
+}
+
+static int fleet_model(void *ud, int id, const btw_vehicle **out) {
+  run_job *j = ud;
+  if (id < 0 || (size_t)id >= j->n_ids || j->class_of[id] < 0)
+    return btw_fail(j->ctx, BTW_EINVAL, "checkpoint: vehicle %d of the solver has no class", id);
+  return model_of(j, id, out);
+}
+
+/* The loop's own state and the fleet, then every module's section. */
+static int state_save(btw_ctx *ctx, run_job *j, FILE *f) {
+  double wall = j->wall_before + (btw_now_s() - j->ckpt_last_start);
+  int rc = btw_ckpt_tag(ctx, f, "run");
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, j->t0);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, j->t_end);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, j->started);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, j->duration);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, j->wind.t0);
+  double times[] = {j->time_traffic, j->time_kin, j->time_solver, j->time_record, wall};
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, times);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, j->n_ids);
+  if (!rc && j->n_ids) rc = btw_ckpt_put(ctx, f, j->class_of, j->n_ids * sizeof *j->class_of);
+  if (!rc && j->n_ids) rc = btw_ckpt_put(ctx, f, j->last_seen, j->n_ids * sizeof *j->last_seen);
+  if (!rc && j->wind.n_ids) rc = btw_ckpt_put(ctx, f, j->wind.wrench, j->wind.n_ids * sizeof *j->wind.wrench);
+  char *scratch = rc ? NULL : btw_strdup_printf(ctx, "%s/" CKPT_SUMO, btw_outdir_partial_path(j->od));
+  if (!rc && !scratch) rc = BTW_ENOMEM;
+  if (!rc && !j->prescribed) rc = btw_traffic_save(ctx, j->traffic, scratch, f);
+  btw_free(scratch);
+  if (!rc && j->kin) rc = btw_kin_save(ctx, j->kin, f);
+  if (!rc) rc = btw_solver_save(ctx, j->solver, f);
+  if (!rc && j->wind.w) rc = btw_wind_save(ctx, j->wind.w, f);
+  if (!rc) rc = run_rec_save(ctx, j->rec, f);
+  if (!rc) rc = btw_ckpt_tag(ctx, f, "end");
+  return rc;
+}
+
+static int state_restore(btw_ctx *ctx, run_job *j, FILE *f) {
+  size_t n_ids = 0;
+  double times[5];
+  int rc = btw_ckpt_expect(ctx, f, "run");
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, j->t0);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, j->t_end);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, j->started);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, j->duration);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, j->wind.t0);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, times);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, n_ids);
+  if (!rc && n_ids > 100000000) return btw_fail(ctx, BTW_EINVAL, "checkpoint: truncated or corrupt (fleet)");
+  if (!rc) rc = grow_fleet(ctx, j, n_ids);
+  if (!rc && j->n_ids != n_ids) rc = btw_fail(ctx, BTW_EINVAL, "checkpoint: truncated or corrupt (fleet)");
+  if (!rc && n_ids) rc = btw_ckpt_get(ctx, f, j->class_of, n_ids * sizeof *j->class_of);
+  if (!rc && n_ids) rc = btw_ckpt_get(ctx, f, j->last_seen, n_ids * sizeof *j->last_seen);
+  if (!rc && j->wind.n_ids) rc = btw_ckpt_get(ctx, f, j->wind.wrench, j->wind.n_ids * sizeof *j->wind.wrench);
+  for (size_t i = 0; !rc && i < n_ids; i++)
+    if (j->class_of[i] < -1 || j->class_of[i] >= (int)j->n_classes)
+      rc = btw_fail(ctx, BTW_EINVAL, "checkpoint: truncated or corrupt (fleet)");
+  if (rc) return rc;
+  j->time_traffic = times[0], j->time_kin = times[1], j->time_solver = times[2], j->time_record = times[3];
+  j->wall_before = times[4];
+  char *scratch = btw_strdup_printf(ctx, "%s/" CKPT_SUMO, btw_outdir_partial_path(j->od));
+  if (!scratch) return BTW_ENOMEM;
+  if (!j->prescribed) rc = btw_traffic_restore(ctx, j->traffic, scratch, f);
+  btw_free(scratch);
+  if (!rc && j->kin) rc = btw_kin_restore(ctx, j->kin, f);
+  if (!rc) rc = btw_solver_restore(ctx, j->solver, f, fleet_model, j);
+  if (!rc && j->wind.w) rc = btw_wind_restore(ctx, j->wind.w, f);
+  if (!rc) rc = run_rec_restore(ctx, j->rec, f);
+  if (!rc) rc = btw_ckpt_expect(ctx, f, "end");
+  if (!rc && !j->started) rc = btw_fail(ctx, BTW_EINVAL, "checkpoint: taken before the dynamics started");
+  return rc;
+}
+
+static int ckpt_write(btw_ctx *ctx, void *ud, FILE *f) {
+  run_job *j = ud;
+  int rc = head_write(ctx, f, j);
+  if (!rc) rc = btw_outdir_save_lengths(ctx, j->od, f);
+  if (!rc) rc = state_save(ctx, j, f);
+  return rc;
+}
+
+/* A checkpoint of the state now (between substeps). */
+static int checkpoint_now(run_job *j) {
+  double c0 = btw_now_s();
+  int rc = btw_outdir_checkpoint(j->ctx, j->od, CKPT_NAME, ckpt_write, j);
+  double c1 = btw_now_s();
+  j->ckpt_cost += c1 - c0;
+  j->ckpt_count++;
+  j->ckpt_last = c1;
+  btw_debug(j->ctx, "run: checkpoint at t = %.3f s (%.3f s of wall time)", btw_solver_time(j->solver), c1 - c0);
+  return rc;
+}
+
 /* ---- the loop ------------------------------------------------------------------ */
 static int start_solver(run_job *j, double t0) {
   size_t n = 0;
@@ -494,6 +704,9 @@ static int start_solver(run_job *j, double t0) {
   return rc;
 }
 
+/* Every substep polls the stop flag (one load): a signal stops the run at
+ * the next substep, after a checkpoint of that very state when checkpoints
+ * are on, so `--resume` goes on from there. */
 static int advance_to(run_job *j, double t_until, double t0, double t_end, btw_progress *prog) {
   int rc;
   while (btw_solver_time(j->solver) + j->dt <= t_until + 1e-9 && btw_solver_time(j->solver) < t_end - 1e-9) {
@@ -508,11 +721,16 @@ static int advance_to(run_job *j, double t_until, double t0, double t_end, btw_p
     double c3 = btw_now_s();
     j->time_kin += c1 - c0, j->time_solver += c2 - c1, j->time_record += c3 - c2;
     long k = btw_solver_steps(j->solver);
+    if (btw_stop_requested(j->ctx)) {
+      if (j->ckpt_on && (rc = checkpoint_now(j))) return rc;
+      return btw_fail_stopped(j->ctx);
+    }
+    if ((k & 4095) == 0 && !j->prescribed) sweep_fleet(j, t);
     if ((k & 255) == 0) {
       btw_progress_update(prog, t - t0);
       if ((rc = btw_app_poll(j->ctx, j->od))) return rc;
+      if (j->ckpt_on && c3 - j->ckpt_last >= j->ckpt_every && (rc = checkpoint_now(j))) return rc;
     }
-    if ((k & 4095) == 0 && !j->prescribed) sweep_fleet(j, t);
   }
   return 0;
 }
@@ -549,48 +767,55 @@ static int run_loop(run_job *j, double *t0_out, double *t_end_out) {
       j->duration = t_end - j->settle;
       if (j->duration <= 0) return btw_cfg_fail(ctx, j->cfg, j->node, "nothing to record: settle covers the run");
     }
+    j->t0 = 0, j->t_end = t_end;
     *t0_out = 0, *t_end_out = t_end;
-    run_rec_set_window(j->rec, j->settle, t_end);
+    if (!j->resumed) run_rec_set_window(j->rec, j->settle, t_end);
     btw_progress_begin(&prog, ctx, "run", t_end);
-    if (!(rc = start_solver(j, 0))) rc = advance_to(j, t_end, 0, t_end, &prog);
+    rc = j->resumed ? 0 : start_solver(j, 0);
+    if (!rc) j->started = 1;
+    if (!rc) rc = advance_to(j, t_end, 0, t_end, &prog);
     btw_progress_end(&prog);
     return rc;
   }
   const long warm = btw_traffic_warmup_steps(j->traffic);
   const btw_traffic_frame *f = NULL;
-  double t0 = NAN, t_end = NAN;
-  int started = 0;
+  int go_on = j->resumed; /* a resumed run starts where it stopped: inside advance_to */
+  if (!j->resumed) j->t0 = j->t_end = NAN, j->started = 0;
   btw_progress_begin(&prog, ctx, "run", j->settle + j->duration);
   for (;;) {
-    double c0 = btw_now_s();
-    rc = btw_traffic_step(ctx, j->traffic, &f);
-    if (!rc) rc = push_frame(j, f);
-    j->time_traffic += btw_now_s() - c0;
-    if (!rc && (f->rule_step & 15) == 0) rc = btw_app_poll(ctx, j->od);
-    if (rc) break;
-    if (isnan(t0) && f->at_rule_step && f->rule_step >= warm) {
-      t0 = f->t_s;
-      t_end = t0 + j->settle + j->duration;
-      *t0_out = t0, *t_end_out = t_end;
-      run_rec_set_window(j->rec, t0 + j->settle, t_end);
+    if (!go_on) {
+      double c0 = btw_now_s();
+      rc = btw_traffic_step(ctx, j->traffic, &f);
+      if (!rc) rc = push_frame(j, f);
+      j->time_traffic += btw_now_s() - c0;
+      if (!rc && (f->rule_step & 15) == 0) rc = btw_app_poll(ctx, j->od);
+      if (rc) break;
+      if (isnan(j->t0) && f->at_rule_step && f->rule_step >= warm) {
+        j->t0 = f->t_s;
+        j->t_end = j->t0 + j->settle + j->duration;
+        run_rec_set_window(j->rec, j->t0 + j->settle, j->t_end);
+      }
+      if (isnan(j->t0)) continue;
+      /* the traffic as the run sees it, from the end of the warm-up to the end */
+      if (j->spacetime && f->at_rule_step && !f->warming_up && f->t_s <= j->t_end + 1e-9)
+        btw_app_spacetime_rows(j->spacetime, f, j->tc.cell_m);
     }
-    if (isnan(t0)) continue;
-    /* the traffic as the run sees it, from the end of the warm-up to the end */
-    if (j->spacetime && f->at_rule_step && !f->warming_up && f->t_s <= t_end + 1e-9) btw_app_spacetime_rows(j->spacetime, f, j->tc.cell_m);
+    go_on = 0;
+    *t0_out = j->t0, *t_end_out = j->t_end;
     double ready = btw_kin_ready_until(j->kin);
-    if (!started && ready >= t0 - 1e-9) {
-      if ((rc = start_solver(j, t0))) break;
-      started = 1;
+    if (!j->started && ready >= j->t0 - 1e-9) {
+      if ((rc = start_solver(j, j->t0))) break;
+      j->started = 1;
     }
-    if (started && (rc = advance_to(j, ready, t0, t_end, &prog))) break;
-    if (started && btw_solver_time(j->solver) >= t_end - 1e-9) break;
+    if (j->started && (rc = advance_to(j, ready, j->t0, j->t_end, &prog))) break;
+    if (j->started && btw_solver_time(j->solver) >= j->t_end - 1e-9) break;
   }
   btw_progress_end(&prog);
   if (rc < 0) return rc;
   rc = 0;
-  if (!started || btw_solver_time(j->solver) < t_end - 1e-6)
+  if (!j->started || btw_solver_time(j->solver) < j->t_end - 1e-6)
     return btw_fail(ctx, BTW_EINTERNAL, "the traffic ended at t = %g s before the dynamics reached %g s",
-                    f ? f->t_s : 0.0, t_end);
+                    f ? f->t_s : btw_solver_time(j->solver), j->t_end);
   if (btw_traffic_collisions(j->traffic) || btw_traffic_teleports(j->traffic))
     return btw_fail(ctx, BTW_EINTERNAL, "SUMO reported %ld collisions and %ld teleports",
                     btw_traffic_collisions(j->traffic), btw_traffic_teleports(j->traffic));
@@ -717,10 +942,14 @@ static int make_recorder(run_job *j) {
     p.wind_at = wind_at;
   }
   p.t_record = INFINITY; /* run_rec_set_window once the start is known */
-  if (j->traffic && j->space_time) {
+  if (j->traffic && j->space_time && j->resumed) {
+    if (!(j->spacetime = btw_outdir_reopened(j->od, "spacetime.csv")))
+      return btw_fail(ctx, BTW_EINVAL, "checkpoint: the folder has no spacetime.csv");
+  } else if (j->traffic && j->space_time) {
     if (!(j->spacetime = btw_outdir_file(ctx, j->od, "spacetime.csv"))) return ctx->status;
     btw_app_spacetime_header(j->spacetime, j->traffic, &j->tc);
   }
+  p.resume = j->resumed;
   return run_rec_create(ctx, &p, j->od, &j->rec);
 }
 
@@ -743,45 +972,156 @@ static void job_free(run_job *j) {
   btw_config_destroy(j->cfg);
 }
 
+/* "DIR", "DIR/", "DIR.partial" -> "DIR" (malloc'ed). */
+static char *resume_base(btw_ctx *ctx, const char *path) {
+  char *b = btw_strdup_printf(ctx, "%s", path);
+  if (!b) return NULL;
+  size_t n = strlen(b), k = strlen(".partial");
+  while (n > 1 && b[n - 1] == '/') b[--n] = '\0';
+  if (n > k && !strcmp(b + n - k, ".partial")) b[n - k] = '\0';
+  return b;
+}
+
+/* The head of DIR.partial/checkpoint, before anything is locked or loaded
+ * (it names the study when --resume is given alone). */
+static int peek_head(btw_ctx *ctx, const char *base, ckpt_head *h) {
+  char *path = btw_strdup_printf(ctx, "%s.partial/" CKPT_NAME, base);
+  if (!path) return BTW_ENOMEM;
+  FILE *f = fopen(path, "rb");
+  int rc = 0;
+  if (!f) {
+    struct stat st;
+    char *dir = btw_strdup_printf(ctx, "%s.partial", base);
+    if (dir && stat(dir, &st) != 0)
+      rc = btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: there is no '%s'", base, dir);
+    else
+      rc = btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: no checkpoint '%s' (%s): the run stopped before its "
+                                     "first checkpoint, or ran without checkpoints", base, path, strerror(errno));
+    btw_free(dir);
+  } else {
+    rc = head_read(ctx, f, path, h);
+    fclose(f);
+  }
+  btw_free(path);
+  return rc;
+}
+
+/* The configuration of a checkpoint against this run's. */
+static int check_head(btw_ctx *ctx, const run_job *j, const ckpt_head *h, const char *base) {
+  if (h->hash == j->cfg_hash) return 0;
+  char sets[512] = "";
+  for (size_t i = 0; i < h->n_sets; i++) {
+    size_t l = strlen(sets);
+    snprintf(sets + l, sizeof sets - l, " --set %s", h->sets[i]);
+  }
+  char seed[40] = "";
+  if (h->have_seed) snprintf(seed, sizeof seed, " --seed %llu", (unsigned long long)h->seed);
+  return btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed with this configuration: its checkpoint was written for "
+                                   "study '%s'%s%s (another effective configuration than this run's); give the same "
+                                   "study, --seed and --set, or --resume %s alone", base, h->study, seed, sets, base);
+}
+
 int btw_cmd_run(int argc, char **argv) {
   btw_ctx ctx;
   btw_ctx_init(&ctx);
-  btw_cli cli = {.command = "run", .usage = "STUDY.xml",
+  btw_cli cli = {.command = "run", .usage = "[STUDY.xml]",
                  .summary = "The coupled run: SUMO traffic (or prescribed vehicles) on the modal bridge, every\n"
                             "vehicle's dynamics on the rough deck; bridge histories, one comfort row per\n"
-                            "crossing, per-class statistics and summary.json (docs/run.md)."};
+                            "crossing, per-class statistics and summary.json (docs/run.md).  A stopped run\n"
+                            "goes on from its last checkpoint with --resume (docs/checkpoint.md)."};
   int gui = 0, traci = 0;
+  const char *resume = NULL;
   const btw_cli_opt extra[] = {{"--gui", NULL, &gui, "watch the traffic in sumo-gui (through libtraci)"},
                                {"--traci", NULL, &traci, "drive SUMO through libtraci instead of libsumo"},
+                               {"--resume", &resume, NULL, "DIR: go on with the stopped run of DIR (or DIR.partial) "
+                                                           "from its last checkpoint; STUDY.xml, --seed and --set "
+                                                           "may be left out (the checkpoint's are taken)"},
                                {NULL, NULL, NULL, NULL}};
   int rc = btw_cli_parse(&ctx, argc, argv, &cli, extra);
   if (rc || cli.help) {
     btw_cli_free(&cli);
     return rc;
   }
-  run_job j = {.ctx = &ctx};
+  run_job j = {.ctx = &ctx, .cli = &cli};
   btw_traffic_config_defaults(&j.tc);
-  char *outdir = NULL, *dump = NULL;
+  char *outdir = NULL, *dump = NULL, *base = NULL;
+  ckpt_head head = {0};
+  btw_cli use = cli; /* the options the study is loaded with */
   double wall0 = btw_now_s();
-  rc = btw_app_load_study(&ctx, &cli, &j.cfg);
+  j.ckpt_last_start = wall0;
+  if (!resume && !cli.input) rc = btw_fail(&ctx, BTW_EINVAL, "missing STUDY.xml (or --resume DIR)");
+  if (!rc && resume && cli.output)
+    rc = btw_fail(&ctx, BTW_EINVAL, "--resume DIR names the output folder: leave out -o");
+  if (!rc && resume && (gui || traci))
+    rc = btw_fail(&ctx, BTW_EINVAL, "--resume needs SUMO in process: leave out --gui and --traci");
+  if (!rc && resume && !(base = resume_base(&ctx, resume))) rc = BTW_ENOMEM;
+  if (!rc && resume) rc = peek_head(&ctx, base, &head);
+  if (!rc && resume && !cli.input) {
+    if (cli.n_sets || cli.have_seed)
+      rc = btw_fail(&ctx, BTW_EINVAL, "--resume DIR without STUDY.xml takes the checkpoint's study, --seed and --set: "
+                                      "give STUDY.xml too, or leave out --seed and --set");
+    use.input = head.study_abs;
+    use.sets = (const char **)head.sets, use.n_sets = head.n_sets;
+    use.have_seed = head.have_seed, use.seed = head.seed;
+  }
+  j.cli = &use;
+  j.study_text = resume ? head.study : cli.input;
+  if (!rc) rc = btw_app_load_study(&ctx, &use, &j.cfg);
   if (!rc) j.node = btw_cfg_child(btw_config_root(j.cfg), "run");
   if (!rc) rc = read_run(&j);
   j.tc.gui = gui;
   j.tc.use_traci = traci || gui;
   j.tc.verbose = ctx.verbosity >= BTW_VERBOSE;
+  j.ckpt_on = j.ckpt_every > 0 && !j.tc.use_traci;
+  if (!rc && j.ckpt_every > 0 && j.tc.use_traci)
+    btw_info(&ctx, "run: no checkpoints with --gui/--traci (SUMO's state is saved in process only)");
   if (!rc) rc = setup(&j);
   if (!rc) rc = run_budget(&j, &cli);
-  if (!rc && !(outdir = btw_app_output_dir(&ctx, &cli))) rc = ctx.status ? ctx.status : BTW_ENOMEM;
-  if (!rc) {
-    dump = btw_config_dump(&ctx, j.cfg);
-    btw_provenance prov = {.command = "run", .study_file = cli.input, .config_text = dump, .seed = ctx.seed};
-    rc = dump ? btw_outdir_open(&ctx, outdir, &prov, &j.od) : ctx.status;
-  }
-  if (!rc) {
-    rc = make_recorder(&j);
-    double t0 = 0, t_end = 0;
-    if (!rc) rc = run_loop(&j, &t0, &t_end);
+  if (!rc && !(dump = btw_config_dump(&ctx, j.cfg))) rc = ctx.status ? ctx.status : BTW_ENOMEM;
+  if (!rc) j.cfg_hash = btw_hash(BTW_HASH_INIT, dump, strlen(dump));
+  btw_provenance prov = {.command = "run", .study_file = j.study_text, .config_text = dump, .seed = ctx.seed};
+  if (!rc && !resume) {
+    if (!(outdir = btw_app_output_dir(&ctx, &cli))) rc = ctx.status ? ctx.status : BTW_ENOMEM;
+    if (!rc) rc = btw_outdir_open(&ctx, outdir, &prov, &j.od);
+    if (!rc) rc = make_recorder(&j);
+    /* the checkpoint's names listed now, so the MANIFEST does not depend on
+     * when the first one is written */
+    const char *names[] = {CKPT_NAME, CKPT_TMP, CKPT_SUMO};
+    for (size_t i = 0; !rc && j.ckpt_on && i < sizeof names / sizeof *names; i++) {
+      char *p = btw_outdir_path_of(&ctx, j.od, names[i]);
+      if (!p) rc = ctx.status ? ctx.status : BTW_ENOMEM;
+      btw_free(p);
+    }
+  } else if (!rc) {
+    if (!(outdir = btw_strdup_printf(&ctx, "%s", base))) rc = BTW_ENOMEM;
+    btw_outdir *od = NULL;
+    if (!rc) rc = btw_outdir_resume(&ctx, base, &prov, &od);
+    FILE *f = NULL;
+    ckpt_head h2 = {0};
+    if (!rc && !(f = btw_outdir_read_checkpoint(&ctx, od, CKPT_NAME))) rc = ctx.status;
+    if (!rc) rc = head_read(&ctx, f, CKPT_NAME, &h2);
+    if (!rc) rc = check_head(&ctx, &j, &h2, base);
+    head_clear(&h2);
+    /* nothing in the folder has changed so far: leave it as it is */
+    if (rc) btw_outdir_release(od);
+    else j.od = od;
+    if (!rc) rc = btw_outdir_restore_lengths(&ctx, j.od, f);
+    if (!rc) j.resumed = 1; /* the recorder takes its files up again */
+    if (!rc) rc = make_recorder(&j);
+    if (!rc) rc = state_restore(&ctx, &j, f);
+    if (f) fclose(f);
     if (!rc) {
+      j.resumed = 1;
+      btw_info(&ctx, "run: resumed at t = %.3f s (of %.3f s) from %s.partial/" CKPT_NAME, btw_solver_time(j.solver),
+               j.t_end, base);
+    }
+  }
+  if (j.od) {
+    double t0 = 0, t_end = 0;
+    j.ckpt_last = btw_now_s();
+    if (!rc) rc = run_loop(&j, &t0, &t_end);
+    int stopped = rc && ctx.status == BTW_EINTR && j.started;
+    if (!rc || stopped) {
       char road[256];
       const btw_road_lane_params *l0 = btw_road_lane(j.road, 0);
       snprintf(road, sizeof road, "%s", l0 ? l0->source : "");
@@ -801,19 +1141,42 @@ int btw_cmd_run(int argc, char **argv) {
       if (j.wind.w)
         snprintf(wind, sizeof wind, "U = %g m/s from %g deg%s", j.wp.U, j.wp.beta_deg,
                  j.wp.turbulence ? ", turbulent" : ", steady");
-      run_info info = {.study = cli.input, .name = name, .traffic = traffic, .wind = wind,
+      char why[BTW_MSG_MAX];
+      snprintf(why, sizeof why, "%s", ctx.message);
+      run_info info = {.study = j.study_text, .name = name, .traffic = traffic, .wind = wind,
                        .occupancy = j.prescribed || j.tc.boundary ? NAN : j.tc.occupancy,
                        .duration_s = j.duration, .settle_s = j.settle, .method = j.method,
-                       .n_modes = btw_modal_n_modes(j.bridge->modal), .wall_s = btw_now_s() - wall0,
+                       .n_modes = btw_modal_n_modes(j.bridge->modal),
+                       .wall_s = j.wall_before + btw_now_s() - wall0,
                        .kin_max_lead_m = j.kin ? btw_kin_max_lead_m(j.kin) : 0,
-                       .kin_max_accel = j.kin ? btw_kin_max_accel(j.kin) : NAN, .stats = &st, .road = road};
+                       .kin_max_accel = j.kin ? btw_kin_max_accel(j.kin) : NAN, .stats = &st, .road = road,
+                       .complete = !stopped, .stopped = stopped ? why : NULL,
+                       .t_reached_s = btw_solver_time(j.solver), .checkpoints = j.ckpt_count,
+                       .checkpoint_wall_s = j.ckpt_cost, .resumed = j.resumed};
       info.time_traffic = j.time_traffic, info.time_kin = j.time_kin, info.time_solver = j.time_solver,
       info.time_record = j.time_record;
-      btw_debug(&ctx, "run: wall time %.1f s: traffic %.1f s, kinematics %.1f s, solver %.1f s, recorder %.1f s",
-                info.wall_s, j.time_traffic, j.time_kin, j.time_solver, j.time_record);
-      rc = run_rec_finish(&ctx, j.rec, j.solver, &info);
+      btw_debug(&ctx, "run: wall time %.1f s: traffic %.1f s, kinematics %.1f s, solver %.1f s, recorder %.1f s, "
+                      "%ld checkpoint(s) %.2f s", info.wall_s, j.time_traffic, j.time_kin, j.time_solver,
+                j.time_record, j.ckpt_count, j.ckpt_cost);
+      int frc = run_rec_finish(&ctx, j.rec, j.solver, &info);
+      if (stopped && !frc) { /* the stop stays the run's status (exit 130/143) */
+        ctx.status = BTW_EINTR;
+        snprintf(ctx.message, sizeof ctx.message, "%s", why);
+      } else {
+        rc = frc;
+      }
     }
-    if (rc) {
+    if (!rc && j.ckpt_on) { /* complete: the checkpoint has served */
+      const char *names[] = {CKPT_NAME, CKPT_TMP, CKPT_SUMO};
+      for (size_t i = 0; !rc && i < sizeof names / sizeof *names; i++) rc = btw_outdir_remove(&ctx, j.od, names[i]);
+    }
+    if (stopped && ctx.status == BTW_EINTR) {
+      char reason[BTW_MSG_MAX + 400];
+      snprintf(reason, sizeof reason, "%s at t = %.3f s of %.3f s: summary.json and classes.csv hold what was done%s%s%s",
+               ctx.message, btw_solver_time(j.solver), j.t_end,
+               j.ckpt_on ? "; go on with: btwsim run --resume " : "", j.ckpt_on ? outdir : "", "");
+      btw_outdir_abort(j.od, reason);
+    } else if (rc) {
       btw_outdir_abort(j.od, ctx.message);
     } else {
       rc = btw_outdir_commit(&ctx, j.od);
@@ -822,6 +1185,8 @@ int btw_cmd_run(int argc, char **argv) {
   }
   int code = btw_app_report(&ctx, "run");
   job_free(&j);
+  head_clear(&head);
+  btw_free(base);
   btw_free(outdir);
   btw_free(dump);
   btw_cli_free(&cli);

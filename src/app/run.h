@@ -56,6 +56,7 @@ typedef struct run_rec_params {
   void *wind_ud;
   const double *(*wind_wrench)(void *ud, int id);
   int (*wind_at)(void *ud, double x_deck, double t, double *u, double *w);
+  int resume;                        /* 1: od is a resumed folder: take its files up again (no headers) */
 } run_rec_params;
 
 typedef struct run_recorder run_recorder;
@@ -68,6 +69,12 @@ void run_rec_destroy(run_recorder *r);
 void run_rec_set_window(run_recorder *r, double t_record, double t_end);
 /* After btw_solver_start and every btw_solver_step. */
 int run_rec_sample(btw_ctx *ctx, run_recorder *r, const btw_solver *s);
+/* Checkpoint (core.h): the crossings in progress (their comfort evaluators,
+ * seat-history files by name), the bridge statistics, the per-class rows,
+ * the counters and the window.  Restore into a recorder created with
+ * p.resume on the resumed folder (btw_outdir_restore_lengths done). */
+int run_rec_save(btw_ctx *ctx, const run_recorder *r, FILE *f);
+int run_rec_restore(btw_ctx *ctx, run_recorder *r, FILE *f);
 
 /* What the summary says about the run besides the recorder's own figures. */
 typedef struct run_info {
@@ -83,10 +90,18 @@ typedef struct run_info {
   const char *road;                  /* roughness in words */
   const char *wind;                  /* the wind in words, "none" without */
   double time_traffic, time_kin, time_solver, time_record; /* wall s spent in each */
+  int complete;                      /* 0: stopped early (a signal) */
+  const char *stopped;               /* why, when not complete */
+  double t_reached_s;                /* the time the dynamics reached */
+  long checkpoints;                  /* written by this process */
+  double checkpoint_wall_s;          /* wall s they took */
+  int resumed;                       /* the run went on from a checkpoint */
 } run_info;
 
 /* Close the crossings still on the deck (as incomplete), write classes.csv
- * and summary.json, print the comfort table and the bridge peaks. */
+ * and summary.json, print the comfort table and the bridge peaks.  After a
+ * stop (info->complete 0) the same over what was done, summary.json saying
+ * "complete": false, why and the time reached. */
 int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run_info *info);
 
 #endif

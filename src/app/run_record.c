@@ -30,6 +30,7 @@ typedef struct rec_slot {
   long n_on, n_air[MAX_WHEELS];
   double max_ax, max_ay, max_wind[3]; /* side force, lift, roll moment */
   FILE *hist;
+  char hist_name[64];      /* its file, for a checkpoint */
   int cls;
 } rec_slot;
 
@@ -129,13 +130,14 @@ int run_rec_create(btw_ctx *ctx, const run_rec_params *p, btw_outdir *od, run_re
     run_rec_destroy(r);
     return rc;
   }
-  r->crossings = btw_outdir_file(ctx, od, "crossings.csv");
+  r->crossings = p->resume ? btw_outdir_reopened(od, "crossings.csv") : btw_outdir_file(ctx, od, "crossings.csv");
+  if (!r->crossings && p->resume) btw_fail(ctx, BTW_EINVAL, "checkpoint: the folder has no crossings.csv");
   if (!r->crossings) {
     run_rec_destroy(r);
     return ctx->status ? ctx->status : BTW_EIO;
   }
-  FILE *f = r->crossings;
-  fprintf(f, "# crossings: one row per vehicle crossing of the deck (reference point from x = 0 to x = L = %g m);\n"
+  FILE *f = p->resume ? NULL : r->crossings;
+  if (f) fprintf(f, "# crossings: one row per vehicle crossing of the deck (reference point from x = 0 to x = L = %g m);\n"
              "# comfort over the crossing (ISO 2631-1): iso = seat surface, k = %g/%g/%g; paper = occupant mass, "
              "k = %g/%g/%g; weightings %s/%s/%s\n"
              "# complete = 0: entered before the recorded window or still on the deck at its end: not in the "
@@ -143,7 +145,7 @@ int run_rec_create(btw_ctx *ctx, const run_rec_params *p, btw_outdir *od, run_re
           p->deck_length, p->iso.k[0], p->iso.k[1], p->iso.k[2], p->paper.k[0], p->paper.k[1], p->paper.k[2],
           btw_weighting_name(p->iso.weighting[0]), btw_weighting_name(p->iso.weighting[1]),
           btw_weighting_name(p->iso.weighting[2]));
-  fprintf(f, "vehicle,vtype,lane_in,lane_out,lane_changes,t_enter_s,t_exit_s,mean_speed_ms,"
+  if (f) fprintf(f, "vehicle,vtype,lane_in,lane_out,lane_changes,t_enter_s,t_exit_s,mean_speed_ms,"
              "iso_point,iso_awx_ms2,iso_awy_ms2,iso_awz_ms2,iso_av_ms2,iso_mtvv_ms2,iso_vdv_ms175,iso_band,"
              "paper_point,paper_awx_ms2,paper_awy_ms2,paper_awz_ms2,paper_av_ms2,paper_band,"
              "airborne_fraction,max_drive_accel_ms2,max_lateral_accel_ms2,max_wind_side_N,max_wind_lift_N,"
@@ -162,6 +164,14 @@ int run_rec_create(btw_ctx *ctx, const run_rec_params *p, btw_outdir *od, run_re
         return btw_fail(ctx, BTW_EINVAL, "<run> <point name='%s' x='%g'>: not on the deck (its modes cover 0 to %g m)",
                         p->point_name[k], p->point_x[k], p->deck_length);
       }
+    }
+    if (p->resume) {
+      if (!(r->bridge = btw_outdir_reopened(od, "bridge.csv"))) {
+        run_rec_destroy(r);
+        return btw_fail(ctx, BTW_EINVAL, "checkpoint: the folder has no bridge.csv");
+      }
+      *out = r;
+      return 0;
     }
     r->bridge = btw_outdir_file(ctx, od, "bridge.csv");
     if (!r->bridge) {
@@ -271,6 +281,7 @@ static int end_crossing(btw_ctx *ctx, run_recorder *r, rec_slot *rs, const btw_s
                     v->id, rs->t_enter);
   r->n_crossings++;
   rs->hist = NULL; /* the folder owns and closes it */
+  rs->hist_name[0] = '\0';
   if (!complete) {
     r->n_partial++;
     return 0;
@@ -306,6 +317,7 @@ static int start_crossing(btw_ctx *ctx, run_recorder *r, rec_slot *rs, const btw
     snprintf(name, sizeof name, "seat_%d_%.0f.csv", v->id, t_enter);
     rs->hist = btw_outdir_file(ctx, r->od, name);
     if (!rs->hist) return ctx->status ? ctx->status : BTW_EIO;
+    snprintf(rs->hist_name, sizeof rs->hist_name, "%s", name);
     r->seat_started++;
     fprintf(rs->hist, "# seat: vehicle %d (vType %s) crossing the deck from t = %.3f s; accelerations of the iso "
                       "comfort point (%s), absolute, vehicle axes; readable by `btwsim comfort`\n"
@@ -489,7 +501,16 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
   json_str(js, info->study);
   fprintf(js, ",\n  \"name\": ");
   json_str(js, info->name);
-  fprintf(js, ",\n  \"seed\": %llu,\n  \"complete\": true,\n  \"traffic\": ", (unsigned long long)ctx->seed);
+  fprintf(js, ",\n  \"seed\": %llu,\n  \"complete\": %s,\n", (unsigned long long)ctx->seed,
+          info->complete ? "true" : "false");
+  if (!info->complete) {
+    fprintf(js, "  \"stopped\": ");
+    json_str(js, info->stopped);
+    fprintf(js, ",\n");
+  }
+  fprintf(js, "  \"t_reached_s\": ");
+  json_num(js, info->t_reached_s);
+  fprintf(js, ",\n  \"traffic\": ");
   json_str(js, info->traffic);
   fprintf(js, ",\n  \"occupancy\": ");
   json_num(js, info->occupancy);
@@ -570,6 +591,10 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
   fprintf(js, ",\n  \"wall_s_by_part\": {\"traffic\": %.3f, \"kinematics\": %.3f, \"solver\": %.3f, "
               "\"recorder\": %.3f}",
           info->time_traffic, info->time_kin, info->time_solver, info->time_record);
+  /* how this process got here: depends on the wall clock and on stops, not
+   * on the results (docs/checkpoint.md lists what a resumed run changes) */
+  fprintf(js, ",\n  \"process\": {\"resumed\": %s, \"checkpoints\": %ld, \"checkpoint_wall_s\": %.3f}",
+          info->resumed ? "true" : "false", info->checkpoints, info->checkpoint_wall_s);
   fprintf(js, "\n}\n");
   if (r->n_airborne)
     btw_warn(ctx, "%ld crossing(s) had a wheel off the road more than %.0f %% of the time (worst: vehicle %d, %.1f %%): "
@@ -609,4 +634,77 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
     }
   }
   return 0;
+}
+
+/* ---- checkpoint ---------------------------------------------------------------- */
+int run_rec_save(btw_ctx *ctx, const run_recorder *r, FILE *f) {
+  int rc = btw_ckpt_tag(ctx, f, "recorder");
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, r->p.t_record);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, r->p.t_end);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, r->n_slots);
+  for (size_t i = 0; i < r->n_slots && !rc; i++) {
+    rec_slot s = r->slots[i];
+    s.iso = s.paper = NULL;
+    s.hist = NULL;
+    if (!r->slots[i].hist) s.hist_name[0] = '\0';
+    rc = BTW_CKPT_PUT(ctx, f, s);
+    if (!rc) rc = btw_comfort_save(ctx, r->slots[i].iso, f);
+    if (!rc) rc = btw_comfort_save(ctx, r->slots[i].paper, f);
+  }
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, r->pt);
+  for (size_t c = 0; c <= RUN_MAX_CLASSES && !rc; c++) {
+    rc = BTW_CKPT_PUT(ctx, f, r->cls[c].n);
+    if (!rc && r->cls[c].n) rc = btw_ckpt_put(ctx, f, r->cls[c].v, 8 * r->cls[c].n * sizeof(double));
+  }
+  long counts[] = {r->n_crossings, r->n_complete, r->n_partial, r->n_airborne, r->n_short, r->seat_started, r->samples};
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, counts);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, r->worst_air);
+  if (!rc) rc = BTW_CKPT_PUT(ctx, f, r->worst_air_id);
+  return rc;
+}
+
+int run_rec_restore(btw_ctx *ctx, run_recorder *r, FILE *f) {
+  size_t n = 0;
+  int rc = btw_ckpt_expect(ctx, f, "recorder");
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, r->p.t_record);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, r->p.t_end);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, n);
+  if (!rc && n > 1000000) return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt recorder (%zu slots)", n);
+  if (!rc) rc = ensure_slots(ctx, r, n);
+  for (size_t i = 0; i < n && !rc; i++) {
+    rec_slot *rs = &r->slots[i], s;
+    rc = BTW_CKPT_GET(ctx, f, s);
+    if (rc) break;
+    s.iso = rs->iso, s.paper = rs->paper;
+    s.hist = NULL;
+    s.hist_name[sizeof s.hist_name - 1] = '\0';
+    if (s.hist_name[0] && !(s.hist = btw_outdir_reopened(r->od, s.hist_name)))
+      return btw_fail(ctx, BTW_EINVAL, "checkpoint: the folder has no %s", s.hist_name);
+    *rs = s;
+    if (!rc) rc = btw_comfort_restore(ctx, rs->iso, f);
+    if (!rc) rc = btw_comfort_restore(ctx, rs->paper, f);
+  }
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, r->pt);
+  for (size_t c = 0; c <= RUN_MAX_CLASSES && !rc; c++) {
+    class_acc *a = &r->cls[c];
+    size_t m = 0;
+    rc = BTW_CKPT_GET(ctx, f, m);
+    if (!rc && m > 100000000) return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt recorder (%zu crossings)", m);
+    if (!rc && m > a->cap) {
+      double *g = realloc(a->v, m * 8 * sizeof *g);
+      if (!g) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
+      a->v = g, a->cap = m;
+    }
+    if (!rc && m) rc = btw_ckpt_get(ctx, f, a->v, 8 * m * sizeof(double));
+    if (!rc) a->n = m;
+  }
+  long counts[7];
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, counts);
+  if (!rc) {
+    r->n_crossings = counts[0], r->n_complete = counts[1], r->n_partial = counts[2], r->n_airborne = counts[3];
+    r->n_short = counts[4], r->seat_started = counts[5], r->samples = counts[6];
+  }
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, r->worst_air);
+  if (!rc) rc = BTW_CKPT_GET(ctx, f, r->worst_air_id);
+  return rc;
 }
