@@ -987,10 +987,14 @@ static char *resume_base(btw_ctx *ctx, const char *path) {
 static int peek_head(btw_ctx *ctx, const char *base, ckpt_head *h) {
   char *path = btw_strdup_printf(ctx, "%s.partial/" CKPT_NAME, base);
   if (!path) return BTW_ENOMEM;
+  struct stat st;
+  if (stat(base, &st) == 0) {
+    free(path);
+    return btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: it is complete already", base);
+  }
   FILE *f = fopen(path, "rb");
   int rc = 0;
   if (!f) {
-    struct stat st;
     char *dir = btw_strdup_printf(ctx, "%s.partial", base);
     if (dir && stat(dir, &st) != 0)
       rc = btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: there is no '%s'", base, dir);
@@ -1067,6 +1071,9 @@ int btw_cmd_run(int argc, char **argv) {
   j.cli = &use;
   j.study_text = resume ? head.study : cli.input;
   if (!rc) rc = btw_app_load_study(&ctx, &use, &j.cfg);
+  if (!rc && !(dump = btw_config_dump(&ctx, j.cfg))) rc = ctx.status ? ctx.status : BTW_ENOMEM;
+  if (!rc) j.cfg_hash = btw_hash(BTW_HASH_INIT, dump, strlen(dump));
+  if (!rc && resume) rc = check_head(&ctx, &j, &head, base); /* before any work */
   if (!rc) j.node = btw_cfg_child(btw_config_root(j.cfg), "run");
   if (!rc) rc = read_run(&j);
   j.tc.gui = gui;
@@ -1077,8 +1084,6 @@ int btw_cmd_run(int argc, char **argv) {
     btw_info(&ctx, "run: no checkpoints with --gui/--traci (SUMO's state is saved in process only)");
   if (!rc) rc = setup(&j);
   if (!rc) rc = run_budget(&j, &cli);
-  if (!rc && !(dump = btw_config_dump(&ctx, j.cfg))) rc = ctx.status ? ctx.status : BTW_ENOMEM;
-  if (!rc) j.cfg_hash = btw_hash(BTW_HASH_INIT, dump, strlen(dump));
   btw_provenance prov = {.command = "run", .study_file = j.study_text, .config_text = dump, .seed = ctx.seed};
   if (!rc && !resume) {
     if (!(outdir = btw_app_output_dir(&ctx, &cli))) rc = ctx.status ? ctx.status : BTW_ENOMEM;
