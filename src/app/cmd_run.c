@@ -121,6 +121,7 @@ typedef struct run_job {
   double ckpt_last;          /* wall clock of the last one (or of the start) */
   double ckpt_cost;          /* wall s spent writing them */
   long ckpt_count;
+  double ckpt_bytes;         /* size of the last one */
   double wall_before;        /* wall s of the runs before the resume */
   double ckpt_last_start;    /* wall clock when this process's run began */
   uint64_t cfg_hash;         /* of the effective configuration */
@@ -677,6 +678,7 @@ static int ckpt_write(btw_ctx *ctx, void *ud, FILE *f) {
   int rc = head_write(ctx, f, j);
   if (!rc) rc = btw_outdir_save_lengths(ctx, j->od, f);
   if (!rc) rc = state_save(ctx, j, f);
+  if (!rc) j->ckpt_bytes = (double)ftello(f);
   return rc;
 }
 
@@ -789,6 +791,9 @@ static int run_loop(run_job *j, double *t0_out, double *t_end_out) {
       if (!rc) rc = push_frame(j, f);
       j->time_traffic += btw_now_s() - c0;
       if (!rc && (f->rule_step & 15) == 0) rc = btw_app_poll(ctx, j->od);
+      /* stopped here (the dynamics not yet advanced to this frame): that is
+       * a state a resume goes on from too */
+      if (rc == BTW_EINTR && j->started && j->ckpt_on && checkpoint_now(j)) rc = ctx->status;
       if (rc) break;
       if (isnan(j->t0) && f->at_rule_step && f->rule_step >= warm) {
         j->t0 = f->t_s;
@@ -1157,7 +1162,8 @@ int btw_cmd_run(int argc, char **argv) {
                        .kin_max_accel = j.kin ? btw_kin_max_accel(j.kin) : NAN, .stats = &st, .road = road,
                        .complete = !stopped, .stopped = stopped ? why : NULL,
                        .t_reached_s = btw_solver_time(j.solver), .checkpoints = j.ckpt_count,
-                       .checkpoint_wall_s = j.ckpt_cost, .resumed = j.resumed};
+                       .checkpoint_wall_s = j.ckpt_cost, .checkpoint_bytes = j.ckpt_bytes,
+                       .resumed = j.resumed};
       info.time_traffic = j.time_traffic, info.time_kin = j.time_kin, info.time_solver = j.time_solver,
       info.time_record = j.time_record;
       btw_debug(&ctx, "run: wall time %.1f s: traffic %.1f s, kinematics %.1f s, solver %.1f s, recorder %.1f s, "

@@ -95,6 +95,7 @@ typedef struct run_info {
   double t_reached_s;                /* the time the dynamics reached */
   long checkpoints;                  /* written by this process */
   double checkpoint_wall_s;          /* wall s they took */
+  double checkpoint_bytes;           /* size of the last one */
   int resumed;                       /* the run went on from a checkpoint */
 } run_info;
 

@@ -593,8 +593,9 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
           info->time_traffic, info->time_kin, info->time_solver, info->time_record);
   /* how this process got here: depends on the wall clock and on stops, not
    * on the results (docs/checkpoint.md lists what a resumed run changes) */
-  fprintf(js, ",\n  \"process\": {\"resumed\": %s, \"checkpoints\": %ld, \"checkpoint_wall_s\": %.3f}",
-          info->resumed ? "true" : "false", info->checkpoints, info->checkpoint_wall_s);
+  fprintf(js, ",\n  \"process\": {\"resumed\": %s, \"checkpoints\": %ld, \"checkpoint_wall_s\": %.3f, "
+              "\"checkpoint_bytes\": %.0f}",
+          info->resumed ? "true" : "false", info->checkpoints, info->checkpoint_wall_s, info->checkpoint_bytes);
   fprintf(js, "\n}\n");
   if (r->n_airborne)
     btw_warn(ctx, "%ld crossing(s) had a wheel off the road more than %.0f %% of the time (worst: vehicle %d, %.1f %%): "
