@@ -114,7 +114,7 @@ typedef struct run_job {
   /* the loop's own state (saved in a checkpoint) */
   double t0, t_end;
   int started;
-  /* checkpoints (docs/checkpoint.md) */
+  /* checkpoints (docs/run.md, "Stopping, checkpoint and resume") */
   double ckpt_every;         /* wall s between checkpoints, 0: none */
   int ckpt_on;               /* they are written (every > 0, SUMO in process) */
   int resumed;               /* the run goes on from a checkpoint: the loop starts inside advance_to */
@@ -157,8 +157,9 @@ static int read_run(run_job *j) {
       (rc = btw_cfg_enum(ctx, cfg, n, "drivingAcceleration", onoff, 0, &drive_off)) ||
       (rc = btw_cfg_double(ctx, cfg, n, "airborneWarning", 0.01, 0, 1, &j->air_warn)))
     return rc;
-  /* wall-clock seconds between checkpoints (docs/checkpoint.md: the
-   * default keeps their cost on the paper-scale run far below 1 %) */
+  /* wall-clock seconds between checkpoints (docs/run.md, "Stopping,
+   * checkpoint and resume": at the default their cost on the paper-scale
+   * run is far below 1 %) */
   if ((rc = btw_cfg_double(ctx, cfg, n, "checkpoint", RUN_CHECKPOINT_DEFAULT_S, 0, 1e7, &j->ckpt_every))) return rc;
   /* one thread by default: on the project's 2-vCPU machine two were slower
    * (docs/run.md, "Threads") */
@@ -510,7 +511,7 @@ static int setup_wind(run_job *j) {
   return 0;
 }
 
-/* ---- checkpoints (docs/checkpoint.md) --------------------------------------------- */
+/* ---- checkpoints (docs/run.md, "Stopping, checkpoint and resume") ---------------- */
 /* The file: a head (magic, format, btwsim's version, the machine's type
  * sizes, the hash of the effective configuration, and the study, --set and
  * --seed the run was started with, so `--resume DIR` alone can load them
@@ -1037,7 +1038,7 @@ int btw_cmd_run(int argc, char **argv) {
                  .summary = "The coupled run: SUMO traffic (or prescribed vehicles) on the modal bridge, every\n"
                             "vehicle's dynamics on the rough deck; bridge histories, one comfort row per\n"
                             "crossing, per-class statistics and summary.json (docs/run.md).  A stopped run\n"
-                            "goes on from its last checkpoint with --resume (docs/checkpoint.md)."};
+                            "goes on from its last checkpoint with --resume (docs/run.md)."};
   int gui = 0, traci = 0;
   const char *resume = NULL;
   const btw_cli_opt extra[] = {{"--gui", NULL, &gui, "watch the traffic in sumo-gui (through libtraci)"},

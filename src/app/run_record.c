@@ -592,7 +592,7 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
               "\"recorder\": %.3f}",
           info->time_traffic, info->time_kin, info->time_solver, info->time_record);
   /* how this process got here: depends on the wall clock and on stops, not
-   * on the results (docs/checkpoint.md lists what a resumed run changes) */
+   * on the results (docs/run.md, "Stopping, checkpoint and resume") */
   fprintf(js, ",\n  \"process\": {\"resumed\": %s, \"checkpoints\": %ld, \"checkpoint_wall_s\": %.3f, "
               "\"checkpoint_bytes\": %.0f}",
           info->resumed ? "true" : "false", info->checkpoints, info->checkpoint_wall_s, info->checkpoint_bytes);
