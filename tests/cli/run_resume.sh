@@ -56,7 +56,8 @@ PY
   return $ok
 }
 
-# start a run of $1 into $2, wait for a checkpoint, then signal $3
+# start a run of $1 into $2, wait for a checkpoint, then signal $3 (the
+# dynamics run from t_end - 63 s: settle 3 s + duration 60 s)
 kill_after_checkpoint() {
   local xml=$1 dir=$2 sig=$3 n=0
   "$BTW" run "$xml" -o "$dir" --quiet 2> "$dir.err" &
@@ -74,7 +75,7 @@ set -e
 [ -f k.partial/checkpoint ] || die "no checkpoint in k.partial"
 "$BTW" run --resume k 2> k2.err > k2.out || die "resume after SIGKILL failed: $(cat k2.err)"
 grep -q "run: resumed at t = " k2.err || die "no resume line: $(cat k2.err)"
-$PY -c "import sys,re; m=re.search(r'resumed at t = ([0-9.]+) s \(of ([0-9.]+) s\)', open('k2.err').read()); t, e = map(float, m.groups()); sys.exit(0 if 45 < t < e - 1 else 1)" ||
+$PY -c "import sys,re; m=re.search(r'resumed at t = ([0-9.]+) s \(of ([0-9.]+) s\)', open('k2.err').read()); t, e = map(float, m.groups()); sys.exit(0 if e - 63 + 0.2 < t < e - 1 else 1)" ||
   die "the checkpoint was not mid-way through the dynamics: $(grep resumed k2.err)"
 same k || die "resumed after SIGKILL: results differ from the uninterrupted run"
 pass "killed (SIGKILL) after a checkpoint and resumed: every file equals the uninterrupted run's ($(grep -o 'resumed at t = [0-9.]* s' k2.err))"
