@@ -692,7 +692,7 @@ int run_rec_restore(btw_ctx *ctx, run_recorder *r, FILE *f) {
     rc = BTW_CKPT_GET(ctx, f, m);
     if (!rc && m > 100000000) return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt recorder (%zu crossings)", m);
     if (!rc && m > a->cap) {
-      double *g = realloc(a->v, m * 8 * sizeof *g);
+      double *g = btw_realloc(ctx, a->v, m * 8 * sizeof *g);
       if (!g) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
       a->v = g, a->cap = m;
     }

@@ -552,8 +552,8 @@ int btw_outdir_checkpoint(btw_ctx *ctx, btw_outdir *od, const char *name, btw_ou
     if (dfd >= 0) fsync(dfd), close(dfd);
   }
   if (rc && tmp) unlink(tmp);
-  free(path);
-  free(tmp);
+  btw_free(path);
+  btw_free(tmp);
   return rc;
 }
 
@@ -581,7 +581,7 @@ int btw_outdir_save_lengths(btw_ctx *ctx, btw_outdir *od, FILE *f) {
 
 void btw_outdir_release(btw_outdir *od) {
   if (!od) return;
-  for (int i = 0; i < od->n_files; i++) fclose(od->files[i]), free(od->names[i]);
+  for (int i = 0; i < od->n_files; i++) fclose(od->files[i]), btw_free(od->names[i]);
   od->n_files = 0;
   free_od(od);
 }
@@ -591,16 +591,16 @@ int btw_outdir_resume(btw_ctx *ctx, const char *path, const btw_provenance *prov
   btw_outdir *od = btw_calloc(ctx, 1, sizeof *od);
   if (!od) return ctx->status;
   od->failed_fd = -1;
-  od->final_path = strdup(path ? path : "");
+  od->final_path = btw_strdup(ctx, path ? path : "");
   if (od->final_path) {
     strip_slashes(od->final_path);
     size_t n = strlen(od->final_path), k = strlen(".partial");
     if (n > k && !strcmp(od->final_path + n - k, ".partial")) od->final_path[n - k] = '\0';
   }
   od->partial_path = od->final_path ? btw_strdup_printf(ctx, "%s.partial", od->final_path) : NULL;
-  od->config_copy = dup_or_null(prov->config_text);
-  od->study_copy = dup_or_null(prov->study_file);
-  od->command_copy = dup_or_null(prov->command);
+  od->config_copy = dup_or_null(ctx, prov->config_text);
+  od->study_copy = dup_or_null(ctx, prov->study_file);
+  od->command_copy = dup_or_null(ctx, prov->command);
   od->prov = (btw_provenance){od->command_copy, od->study_copy, od->config_copy, prov->seed};
   int rc = 0;
   struct stat st;
@@ -614,7 +614,7 @@ int btw_outdir_resume(btw_ctx *ctx, const char *path, const btw_provenance *prov
     rc = btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: not a btwsim output folder", od->partial_path);
   if (!rc) {
     listing l = {0};
-    int m = read_manifest(od->partial_path, &l);
+    int m = read_manifest(ctx, od->partial_path, &l);
     listing_free(&l);
     if (m < 0) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
     else if (m == 2)
@@ -633,7 +633,7 @@ int btw_outdir_resume(btw_ctx *ctx, const char *path, const btw_provenance *prov
       if (fd >= 0) close(fd);
       rc = btw_fail(ctx, BTW_EIO, "cannot open '%s': %s", mpath ? mpath : od->partial_path, strerror(errno));
     }
-    free(mpath);
+    btw_free(mpath);
   }
   if (rc) {
     free_od(od);
@@ -654,7 +654,7 @@ FILE *btw_outdir_read_checkpoint(btw_ctx *ctx, btw_outdir *od, const char *name)
              od->partial_path, name, strerror(errno));
     if (fd >= 0) close(fd);
   }
-  free(path);
+  btw_free(path);
   return f;
 }
 
@@ -677,7 +677,7 @@ static FILE *reopen_cut(btw_ctx *ctx, btw_outdir *od, const char *name, long lon
     f = NULL, fd = -1;
   }
   if (!f && fd >= 0) close(fd);
-  free(path);
+  btw_free(path);
   return f;
 }
 
@@ -708,10 +708,10 @@ int btw_outdir_restore_lengths(btw_ctx *ctx, btw_outdir *od, FILE *f) {
     return btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: its MANIFEST is shorter than at the checkpoint",
                     od->partial_path);
   size_t extra = (size_t)(st.st_size - mlen);
-  char *tail = malloc(extra + 1);
+  char *tail = btw_malloc(ctx, extra + 1);
   if (!tail) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
   if (fseeko(od->manifest, (off_t)mlen, SEEK_SET) != 0 || fread(tail, 1, extra, od->manifest) != extra) {
-    free(tail);
+    btw_free(tail);
     return btw_fail(ctx, BTW_EIO, "cannot read '%s/" MANIFEST_NAME "': %s", od->partial_path, strerror(errno));
   }
   tail[extra] = '\0';
@@ -725,17 +725,17 @@ int btw_outdir_restore_lengths(btw_ctx *ctx, btw_outdir *od, FILE *f) {
       if (!p) rc = BTW_ENOMEM;
       else if (unlink(p) != 0 && errno != ENOENT)
         rc = btw_fail(ctx, BTW_EIO, "cannot remove '%s': %s", p, strerror(errno));
-      free(p);
+      btw_free(p);
     }
   }
-  free(tail);
+  btw_free(tail);
   if (rc) return rc;
   if (fflush(od->manifest) != 0 || ftruncate(fileno(od->manifest), (off_t)mlen) != 0 ||
       fseeko(od->manifest, 0, SEEK_END) != 0)
     return btw_fail(ctx, BTW_EIO, "cannot cut '%s/" MANIFEST_NAME "' back: %s", od->partial_path, strerror(errno));
   for (int i = 0; i < n; i++) {
     FILE *g = reopen_cut(ctx, od, names[i], lens[i]);
-    char *copy = g ? strdup(names[i]) : NULL;
+    char *copy = g ? btw_strdup(ctx, names[i]) : NULL;
     if (!copy) {
       if (g) fclose(g);
       return ctx->status ? ctx->status : btw_fail(ctx, BTW_ENOMEM, "out of memory");
@@ -747,7 +747,7 @@ int btw_outdir_restore_lengths(btw_ctx *ctx, btw_outdir *od, FILE *f) {
   char *fpath = btw_strdup_printf(ctx, "%s/" FAILED_NAME, od->partial_path);
   if (!fpath) return BTW_ENOMEM;
   od->failed_fd = open(fpath, O_WRONLY | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
-  free(fpath);
+  btw_free(fpath);
   if (od->failed_fd < 0) return btw_fail(ctx, BTW_EIO, "cannot write '%s/" FAILED_NAME "': %s", od->partial_path,
                                          strerror(errno));
   char text[160];
@@ -772,6 +772,6 @@ int btw_outdir_remove(btw_ctx *ctx, btw_outdir *od, const char *name) {
   if (!p) return BTW_ENOMEM;
   int rc = 0;
   if (unlink(p) != 0 && errno != ENOENT) rc = btw_fail(ctx, BTW_EIO, "cannot remove '%s': %s", p, strerror(errno));
-  free(p);
+  btw_free(p);
   return rc;
 }

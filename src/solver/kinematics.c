@@ -466,7 +466,7 @@ int btw_kin_restore(btw_ctx *ctx, btw_kin *k, FILE *f) {
   if (!rc) rc = BTW_CKPT_GET(ctx, f, n);
   if (!rc && n > 10000000) return btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt kinematics (%zu vehicles)", n);
   if (!rc && n) {
-    int *g = realloc(k->known, n * sizeof *g);
+    int *g = btw_realloc(ctx, k->known, n * sizeof *g);
     if (!g) return btw_fail(ctx, BTW_ENOMEM, "kinematics: out of memory");
     k->known = g, k->cap_known = n;
   }
@@ -478,7 +478,7 @@ int btw_kin_restore(btw_ctx *ctx, btw_kin *k, FILE *f) {
       rc = btw_fail(ctx, BTW_EINVAL, "checkpoint: corrupt kinematics (vehicle %d, %d frames)", id, count);
     if (!rc) rc = grow_ids(ctx, k, (size_t)id + 1);
     if (rc) break;
-    kin_vehicle *v = calloc(1, sizeof *v);
+    kin_vehicle *v = btw_calloc(ctx, 1, sizeof *v);
     if (!v) return btw_fail(ctx, BTW_ENOMEM, "kinematics: out of memory");
     k->veh[id] = v;
     k->known[k->n_known++] = id;
