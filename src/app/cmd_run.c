@@ -995,7 +995,7 @@ static int peek_head(btw_ctx *ctx, const char *base, ckpt_head *h) {
   if (!path) return BTW_ENOMEM;
   struct stat st;
   if (stat(base, &st) == 0) {
-    free(path);
+    btw_free(path);
     return btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: it is complete already", base);
   }
   FILE *f = fopen(path, "rb");

@@ -58,12 +58,12 @@ PY
 
 # start a run of $1 into $2, wait for a checkpoint, then signal $3 (the
 # dynamics run from t_end - 63 s: settle 3 s + duration 60 s)
-kill_after_checkpoint() {
+kill_after_checkpoint() { # $4: seconds to wait after the checkpoint (default 0.3)
   local xml=$1 dir=$2 sig=$3 n=0
   "$BTW" run "$xml" -o "$dir" --quiet 2> "$dir.err" &
   local pid=$!
-  while [ ! -f "$dir.partial/checkpoint" ] && kill -0 $pid 2>/dev/null && [ $n -lt 1200 ]; do sleep 0.05; n=$((n + 1)); done
-  sleep 0.3
+  while [ ! -f "$dir.partial/checkpoint" ] && kill -0 $pid 2>/dev/null && [ $n -lt 3000 ]; do sleep 0.02; n=$((n + 1)); done
+  sleep "${4:-0.3}"
   kill -"$sig" $pid 2>/dev/null
   wait $pid
 }
@@ -118,11 +118,11 @@ cat > p.xml <<XML
 <btwsim name="resume prescribed" seed="5">
   <bridge file="$SRC/configs/bridges/ss_beam.xml"/>
   <road year="8" length="400"/>
-  <run dt="0.002" zoneBefore="60" zoneAfter="20" checkpoint="0.2">
+  <run dt="0.002" zoneBefore="60" zoneAfter="20" checkpoint="0.1">
     <seatHistory count="2"/>
     <prescribed deckStart="100">
-      <vehicle vtype="heavy_truck" front="50" speed="3"/>
-      <vehicle vtype="sedan" lane="1" front="20" depart="1.5" speed="3.5"/>
+      <vehicle vtype="heavy_truck" front="50" speed="2"/>
+      <vehicle vtype="sedan" lane="1" front="20" depart="1.5" speed="2.5"/>
     </prescribed>
   </run>
 </btwsim>
@@ -130,7 +130,7 @@ XML
 rm -rf full
 "$BTW" run p.xml -o full --quiet 2> pf.err || die "prescribed run failed: $(cat pf.err)"
 set +e
-kill_after_checkpoint p.xml pk KILL; rc=$?
+kill_after_checkpoint p.xml pk KILL 0.05; rc=$?
 set -e
 if [ "$rc" = 137 ]; then
   "$BTW" run --resume pk --quiet 2> pk2.err || die "prescribed resume failed: $(cat pk2.err)"
