@@ -63,6 +63,9 @@ kill_after_checkpoint() { # $4: seconds to wait after the checkpoint (default 0.
   "$BTW" run "$xml" -o "$dir" --quiet 2> "$dir.err" &
   local pid=$!
   while [ ! -f "$dir.partial/checkpoint" ] && kill -0 $pid 2>/dev/null && [ $n -lt 3000 ]; do sleep 0.02; n=$((n + 1)); done
+  if [ ! -f "$dir.partial/checkpoint" ]; then
+    echo "no checkpoint in $dir.partial before the signal (run alive: $(kill -0 $pid 2>/dev/null && echo yes || echo no); $(cat "$dir.err"))" >&2
+  fi
   sleep "${4:-0.3}"
   kill -"$sig" $pid 2>/dev/null
   wait $pid
