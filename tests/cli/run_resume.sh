@@ -12,6 +12,9 @@
 # checkpoint's, a folder that is complete, one without a checkpoint.
 source "$(dirname "$0")/../cli_lib.sh"
 
+# long enough (settle 3 s + DURATION s of dynamics, about 2 s of wall time
+# here) that a signal after the first checkpoint finds the run alive
+DURATION=240
 study() { # $1: extra attributes of <run>
   cat <<XML
 <btwsim name="resume ring" seed="3">
@@ -20,7 +23,7 @@ study() { # $1: extra attributes of <run>
   <bridge file="$SRC/configs/bridges/ss_beam.xml"/>
   <road year="8"/>
   <wind U="20" direction="90"/>
-  <run duration="60" settle="3" dt="0.005" zoneBefore="100" zoneAfter="20" checkpoint="0.2" ${1:-}>
+  <run duration="$DURATION" settle="3" dt="0.005" zoneBefore="100" zoneAfter="20" checkpoint="0.2" ${1:-}>
     <seatHistory count="3"/>
   </run>
 </btwsim>
@@ -57,7 +60,7 @@ PY
 }
 
 # start a run of $1 into $2, wait for a checkpoint, then signal $3 (the
-# dynamics run from t_end - 63 s: settle 3 s + duration 60 s)
+# dynamics run from t_end - (DURATION + 3) s: settle 3 s + duration)
 kill_after_checkpoint() { # $4: seconds to wait after the checkpoint (default 0.3)
   local xml=$1 dir=$2 sig=$3 n=0
   "$BTW" run "$xml" -o "$dir" --quiet 2> "$dir.err" &
@@ -78,7 +81,7 @@ set -e
 [ -f k.partial/checkpoint ] || die "no checkpoint in k.partial"
 "$BTW" run --resume k 2> k2.err > k2.out || die "resume after SIGKILL failed: $(cat k2.err)"
 grep -q "run: resumed at t = " k2.err || die "no resume line: $(cat k2.err)"
-$PY -c "import sys,re; m=re.search(r'resumed at t = ([0-9.]+) s \(of ([0-9.]+) s\)', open('k2.err').read()); t, e = map(float, m.groups()); sys.exit(0 if e - 63 + 0.2 < t < e - 1 else 1)" ||
+$PY -c "import sys,re; m=re.search(r'resumed at t = ([0-9.]+) s \(of ([0-9.]+) s\)', open('k2.err').read()); t, e = map(float, m.groups()); sys.exit(0 if e - $DURATION - 3 + 0.2 < t < e - 1 else 1)" ||
   die "the checkpoint was not mid-way through the dynamics: $(grep resumed k2.err)"
 same k || die "resumed after SIGKILL: results differ from the uninterrupted run"
 pass "killed (SIGKILL) after a checkpoint and resumed: every file equals the uninterrupted run's ($(grep -o 'resumed at t = [0-9.]* s' k2.err))"
@@ -116,7 +119,8 @@ refuse "a complete folder" "'full' cannot be resumed: it is complete already" "$
 mkdir empty && refuse "no such run" "cannot be resumed: there is no 'nothing.partial'" "$BTW" run --resume nothing
 "$BTW" run --resume x --quiet 2> x2.err || fail "x does not resume after the refusals: $(cat x2.err)"
 
-# prescribed traffic (no SUMO) resumes the same way
+# prescribed traffic (no SUMO) resumes the same way (slow vehicles: a run
+# of about a second, so that the kill finds it alive)
 cat > p.xml <<XML
 <btwsim name="resume prescribed" seed="5">
   <bridge file="$SRC/configs/bridges/ss_beam.xml"/>
@@ -124,8 +128,8 @@ cat > p.xml <<XML
   <run dt="0.002" zoneBefore="60" zoneAfter="20" checkpoint="0.1">
     <seatHistory count="2"/>
     <prescribed deckStart="100">
-      <vehicle vtype="heavy_truck" front="50" speed="2"/>
-      <vehicle vtype="sedan" lane="1" front="20" depart="1.5" speed="2.5"/>
+      <vehicle vtype="heavy_truck" front="50" speed="0.5"/>
+      <vehicle vtype="sedan" lane="1" front="20" depart="1.5" speed="0.6"/>
     </prescribed>
   </run>
 </btwsim>
