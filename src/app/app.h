@@ -50,6 +50,9 @@ typedef struct btw_cli {
  * too; "--" ends the options; no abbreviations. */
 int btw_cli_parse(btw_ctx *ctx, int argc, char **argv, btw_cli *cli, const btw_cli_opt *extra);
 void btw_cli_free(btw_cli *cli);
+/* A usage error found after parsing, worded as btw_cli_parse's own ("btwsim
+ * CMD: <fmt with arg> (try 'btwsim CMD --help')" on stderr); returns 2. */
+int btw_cli_usage_error(const btw_cli *cli, const char *fmt, const char *arg);
 
 /* Load the study file of `cli` with its overrides (--seed becomes the root
  * attribute `seed`); sets ctx->seed from the effective file. */

@@ -31,7 +31,7 @@ static void print_usage(const btw_cli *cli, const btw_cli_opt *extra) {
   }
 }
 
-static int usage_error(const btw_cli *cli, const char *fmt, const char *arg) {
+int btw_cli_usage_error(const btw_cli *cli, const char *fmt, const char *arg) {
   char raw[1024], safe[1024];
   snprintf(raw, sizeof raw, fmt, arg);
   fprintf(stderr, "btwsim %s: %s (try 'btwsim %s --help')\n", cli->command,
@@ -95,7 +95,7 @@ int btw_cli_parse(btw_ctx *ctx, int argc, char **argv, btw_cli *cli, const btw_c
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (options_done || a[0] != '-' || !a[1]) {
-      if (cli->input) return usage_error(cli, "unexpected argument '%s'", a);
+      if (cli->input) return btw_cli_usage_error(cli, "unexpected argument '%s'", a);
       cli->input = a;
       continue;
     }
@@ -109,7 +109,7 @@ int btw_cli_parse(btw_ctx *ctx, int argc, char **argv, btw_cli *cli, const btw_c
     if (a[1] == '-') {
       const char *eq = strchr(a, '=');
       size_t len = eq ? (size_t)(eq - a) : strlen(a);
-      if (len >= sizeof name) return usage_error(cli, "unknown option '%s'", a);
+      if (len >= sizeof name) return btw_cli_usage_error(cli, "unknown option '%s'", a);
       memcpy(name, a, len);
       name[len] = '\0';
       if (eq) joined = eq + 1;
@@ -126,14 +126,14 @@ int btw_cli_parse(btw_ctx *ctx, int argc, char **argv, btw_cli *cli, const btw_c
     const btw_cli_opt *o = NULL;
     if (!is_flag && !is_valued) {
       for (o = extra; o && o->name && strcmp(o->name, name); o++) continue;
-      if (!o || !o->name) return usage_error(cli, "unknown option '%s'", name);
+      if (!o || !o->name) return btw_cli_usage_error(cli, "unknown option '%s'", name);
       is_valued = o->value != NULL;
       is_flag = !is_valued;
     }
-    if (is_flag && joined) return usage_error(cli, "option '%s' takes no value", name);
+    if (is_flag && joined) return btw_cli_usage_error(cli, "option '%s' takes no value", name);
     const char *value = joined;
     if (is_valued && !value) {
-      if (i + 1 == argc) return usage_error(cli, "%s needs a value", name);
+      if (i + 1 == argc) return btw_cli_usage_error(cli, "%s needs a value", name);
       value = argv[++i];
     }
     if (o) {
@@ -150,14 +150,14 @@ int btw_cli_parse(btw_ctx *ctx, int argc, char **argv, btw_cli *cli, const btw_c
     } else if (!strcmp(name, "--force")) {
       cli->force = 1;
     } else if (!strcmp(name, "-o") || !strcmp(name, "--output")) {
-      if (!*value) return usage_error(cli, "%s '': the output folder name is empty", name);
+      if (!*value) return btw_cli_usage_error(cli, "%s '': the output folder name is empty", name);
       cli->output = value;
     } else if (!strcmp(name, "--seed")) {
       char *end = NULL;
       errno = 0;
       unsigned long long s = strtoull(value, &end, 10);
       if (!*value || *end || errno || value[0] == '-' || value[0] == '+' || value[0] == ' ')
-        return usage_error(cli, "--seed '%s': expected a whole number >= 0", value);
+        return btw_cli_usage_error(cli, "--seed '%s': expected a whole number >= 0", value);
       cli->seed = (uint64_t)s;
       cli->have_seed = 1;
     } else { /* --set */
@@ -165,7 +165,7 @@ int btw_cli_parse(btw_ctx *ctx, int argc, char **argv, btw_cli *cli, const btw_c
     }
   }
   if (cli->usage && cli->usage[0] && cli->usage[0] != '[' && !cli->input)
-    return usage_error(cli, "missing %s", cli->usage);
+    return btw_cli_usage_error(cli, "missing %s", cli->usage);
   return 0;
 }
 

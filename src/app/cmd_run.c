@@ -1059,7 +1059,10 @@ int btw_cmd_run(int argc, char **argv) {
   btw_cli use = cli; /* the options the study is loaded with */
   double wall0 = btw_now_s();
   j.ckpt_last_start = wall0;
-  if (!resume && !cli.input) rc = btw_fail(&ctx, BTW_EINVAL, "missing STUDY.xml (or --resume DIR)");
+  if (!resume && !cli.input) {
+    btw_cli_free(&cli);
+    return btw_cli_usage_error(&cli, "missing %s", "STUDY.xml or --resume DIR");
+  }
   if (!rc && resume && cli.output)
     rc = btw_fail(&ctx, BTW_EINVAL, "--resume DIR names the output folder: leave out -o");
   if (!rc && resume && (gui || traci))

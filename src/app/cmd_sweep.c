@@ -927,22 +927,22 @@ static void json_list(FILE *f, const char *key, char *const *names, size_t n) {
   fprintf(f, ",\n  \"%s\": [", key);
   for (size_t i = 0; i < n; i++) {
     if (i) fputs(", ", f);
-    sj_write_str(f, names[i]);
+    btw_json_str(f, names[i]);
   }
   fputc(']', f);
 }
 
 static int write_json(sweep *sw, FILE *f, const name_list *pts, const name_list *cls) {
   fprintf(f, "{\n  \"btwsim\": ");
-  sj_write_str(f, btw_version());
+  btw_json_str(f, btw_version());
   fprintf(f, ",\n  \"command\": \"sweep\",\n  \"sweep\": ");
-  sj_write_str(f, sw->file);
+  btw_json_str(f, sw->file);
   fprintf(f, ",\n  \"study\": ");
-  sj_write_str(f, sw->study);
+  btw_json_str(f, sw->study);
   fprintf(f, ",\n  \"name\": ");
-  sj_write_str(f, sw->name);
+  btw_json_str(f, sw->name);
   fprintf(f, ",\n  \"description\": ");
-  sj_write_str(f, sw->description);
+  btw_json_str(f, sw->description);
   name_list params = {0};
   for (size_t a = 0; a < sw->n_axes; a++)
     for (size_t p = 0; p < sw->axes[a].n_params; p++)
@@ -956,25 +956,25 @@ static int write_json(sweep *sw, FILE *f, const name_list *pts, const name_list 
     const sw_case *c = &sw->cases[i];
     const sj_val *s = c->status == ST_FAILED ? NULL : c->summary;
     fprintf(f, "%s\n    {\"case\": ", i ? "," : "");
-    sj_write_str(f, c->id);
+    btw_json_str(f, c->id);
     fprintf(f, ", \"status\": \"%s\", \"dir\": ", status_name[c->status]);
     char dir[MAX_ID + 16];
     snprintf(dir, sizeof dir, "cases/%s", c->id);
-    sj_write_str(f, dir);
+    btw_json_str(f, dir);
     fprintf(f, ", \"parameters\": {");
     int first = 1;
     for (size_t a = 0; a < sw->n_axes; a++)
       for (size_t p = 0; p < sw->axes[a].n_params; p++, first = 0) {
         fputs(first ? "" : ", ", f);
-        sj_write_str(f, sw->axes[a].params[p].path);
+        btw_json_str(f, sw->axes[a].params[p].path);
         fputs(": ", f);
-        sj_write_str(f, value_of(sw, c, a, p));
+        btw_json_str(f, value_of(sw, c, a, p));
       }
     char wall[64];
     wall_text(wall, sizeof wall, c);
     fprintf(f, "}, \"seed\": %llu, \"wall_s\": %s, \"exit\": %d, \"error\": ", (unsigned long long)c->seed, wall,
             c->status == ST_RESUMED ? 0 : c->exit_code);
-    if (c->status == ST_FAILED) sj_write_str(f, c->error ? c->error : "");
+    if (c->status == ST_FAILED) btw_json_str(f, c->error ? c->error : "");
     else fputs("null", f);
     fprintf(f, ",\n     \"bridge\": {");
     const sj_val *bridge = sj_get(s, "bridge"), *classes = sj_get(s, "classes");
@@ -984,7 +984,7 @@ static int write_json(sweep *sw, FILE *f, const name_list *pts, const name_list 
       if (!pt) continue;
       fputs(first ? "" : ", ", f);
       first = 0;
-      sj_write_str(f, pts->names[k]);
+      btw_json_str(f, pts->names[k]);
       fputs(": {", f);
       for (size_t q = 0; q < 5; q++) {
         fprintf(f, "%s\"%s\": ", q ? ", " : "", peak_keys[q]);
@@ -999,7 +999,7 @@ static int write_json(sweep *sw, FILE *f, const name_list *pts, const name_list 
       if (!cl) continue;
       fputs(first ? "" : ",\n                 ", f);
       first = 0;
-      sj_write_str(f, cls->names[k]);
+      btw_json_str(f, cls->names[k]);
       fputs(": {\"crossings\": ", f);
       sj_write_num(f, sj_get(cl, "crossings"));
       for (int v = 0; v < 2; v++) {
@@ -1013,7 +1013,7 @@ static int write_json(sweep *sw, FILE *f, const name_list *pts, const name_list 
         sj_write_num(f, sj_at(sj_get(cv, "p95"), 3));
         fputs(", \"band_of_mean\": ", f);
         const sj_val *band = sj_get(cv, "band_of_mean");
-        if (band && band->t == SJ_STR) sj_write_str(f, band->s);
+        if (band && band->t == SJ_STR) btw_json_str(f, band->s);
         else fputs("null", f);
         fputc('}', f);
       }

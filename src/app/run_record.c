@@ -83,21 +83,6 @@ struct run_recorder {
 
 static const char *const axis_col[4] = {"awx", "awy", "awz", "av"};
 
-/* ---- JSON helpers ---------------------------------------------------------- */
-static void json_str(FILE *f, const char *s) {
-  fputc('"', f);
-  for (const unsigned char *c = (const unsigned char *)(s ? s : ""); *c; c++) {
-    if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
-    else if (*c < 0x20) fprintf(f, "\\u%04x", *c);
-    else fputc(*c, f);
-  }
-  fputc('"', f);
-}
-static void json_num(FILE *f, double v) {
-  if (isfinite(v)) fprintf(f, "%.9g", v);
-  else fputs("null", f);
-}
-
 /* ---- create --------------------------------------------------------------- */
 void run_rec_destroy(run_recorder *r) {
   if (!r) return;
@@ -496,41 +481,41 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
   FILE *js = btw_outdir_file_plain(ctx, r->od, "summary.json");
   if (!js) return ctx->status ? ctx->status : BTW_EIO;
   fprintf(js, "{\n  \"btwsim\": ");
-  json_str(js, btw_version());
+  btw_json_str(js, btw_version());
   fprintf(js, ",\n  \"command\": \"run\",\n  \"study\": ");
-  json_str(js, info->study);
+  btw_json_str(js, info->study);
   fprintf(js, ",\n  \"name\": ");
-  json_str(js, info->name);
+  btw_json_str(js, info->name);
   fprintf(js, ",\n  \"seed\": %llu,\n  \"complete\": %s,\n", (unsigned long long)ctx->seed,
           info->complete ? "true" : "false");
   if (!info->complete) {
     fprintf(js, "  \"stopped\": ");
-    json_str(js, info->stopped);
+    btw_json_str(js, info->stopped);
     fprintf(js, ",\n");
   }
   fprintf(js, "  \"t_reached_s\": ");
-  json_num(js, info->t_reached_s);
+  btw_json_num(js, info->t_reached_s);
   fprintf(js, ",\n  \"traffic\": ");
-  json_str(js, info->traffic);
+  btw_json_str(js, info->traffic);
   fprintf(js, ",\n  \"occupancy\": ");
-  json_num(js, info->occupancy);
+  btw_json_num(js, info->occupancy);
   fprintf(js, ",\n  \"road\": ");
-  json_str(js, info->road);
+  btw_json_str(js, info->road);
   fprintf(js, ",\n  \"wind\": ");
-  json_str(js, info->wind);
+  btw_json_str(js, info->wind);
   fprintf(js, ",\n  \"duration_s\": ");
-  json_num(js, info->duration_s);
+  btw_json_num(js, info->duration_s);
   fprintf(js, ",\n  \"settle_s\": ");
-  json_num(js, info->settle_s);
+  btw_json_num(js, info->settle_s);
   fprintf(js, ",\n  \"t_record_s\": ");
-  json_num(js, r->p.t_record);
+  btw_json_num(js, r->p.t_record);
   fprintf(js, ",\n  \"t_end_s\": ");
-  json_num(js, r->p.t_end);
+  btw_json_num(js, r->p.t_end);
   fprintf(js, ",\n  \"dt_s\": ");
-  json_num(js, r->p.dt);
+  btw_json_num(js, r->p.dt);
   fprintf(js, ",\n  \"solver\": \"%s\",\n  \"modes\": %zu,\n  \"deck_length_m\": ", btw_solver_method_name(info->method),
           info->n_modes);
-  json_num(js, r->p.deck_length);
+  btw_json_num(js, r->p.deck_length);
   fprintf(js, ",\n  \"comfort_factors\": {\"iso\": [%g, %g, %g], \"paper\": [%g, %g, %g]},\n", r->p.iso.k[0],
           r->p.iso.k[1], r->p.iso.k[2], r->p.paper.k[0], r->p.paper.k[1], r->p.paper.k[2]);
   fprintf(js, "  \"crossings\": {\"complete\": %ld, \"incomplete\": %ld, \"airborne_over_threshold\": %ld, "
@@ -539,7 +524,7 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
   fprintf(js, "  \"classes\": {");
   for (size_t c = 0; c < r->p.n_classes; c++) {
     fprintf(js, "%s\n    ", c ? "," : "");
-    json_str(js, r->p.class_name[c]);
+    btw_json_str(js, r->p.class_name[c]);
     fprintf(js, ": {\"crossings\": %zu", cs[c].n);
     for (int conv = 0; conv < 2; conv++) {
       fprintf(js, ", \"%s\": {", conv ? "paper" : "iso");
@@ -548,14 +533,14 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
         fprintf(js, "%s\"%s\": [", k ? ", " : "", stat_names[k]);
         for (int a = 0; a < 4; a++) {
           if (a) fputs(", ", js);
-          json_num(js, cs[c].n ? v[4 * conv + a] : NAN);
+          btw_json_num(js, cs[c].n ? v[4 * conv + a] : NAN);
         }
         fputs("]", js);
       }
       char b[160];
       band_text(cs[c].mean[4 * conv + 3], b, sizeof b);
       fprintf(js, ", \"band_of_mean\": ");
-      json_str(js, cs[c].n ? b : "");
+      btw_json_str(js, cs[c].n ? b : "");
       fputs("}", js);
     }
     fputs("}", js);
@@ -565,15 +550,15 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
   for (size_t k = 0; k < r->p.n_points; k++) {
     const point_acc *pa = &r->pt[k];
     fprintf(js, "%s\n    ", k ? "," : "");
-    json_str(js, r->p.point_name[k]);
+    btw_json_str(js, r->p.point_name[k]);
     fprintf(js, ": {\"x_m\": %g", r->p.point_x[k]);
     for (int c = 0; c < 5; c++) {
       fprintf(js, ", \"max_abs_%s\": ", pn[c]);
-      json_num(js, pa->peak[c]);
+      btw_json_num(js, pa->peak[c]);
       fprintf(js, ", \"t_max_%s\": ", pn[c]);
-      json_num(js, pa->t_peak[c]);
+      btw_json_num(js, pa->t_peak[c]);
       fprintf(js, ", \"rms_%s\": ", pn[c]);
-      json_num(js, pa->n ? sqrt(pa->sum2[c] / (double)pa->n) : NAN);
+      btw_json_num(js, pa->n ? sqrt(pa->sum2[c] / (double)pa->n) : NAN);
     }
     fputs("}", js);
   }
@@ -581,13 +566,13 @@ int run_rec_finish(btw_ctx *ctx, run_recorder *r, const btw_solver *s, const run
   fprintf(js, "\n  },\n  \"solver_stats\": {\"substeps\": %ld, \"passes\": %ld, \"max_passes\": %d, \"joins\": %ld, "
               "\"leaves\": %ld, \"max_active\": %zu, \"max_residual\": ",
           st->steps, st->passes, st->max_passes, st->joins, st->leaves, st->max_active);
-  json_num(js, st->max_residual);
+  btw_json_num(js, st->max_residual);
   fprintf(js, "},\n  \"kinematics\": {\"max_lead_m\": ");
-  json_num(js, info->kin_max_lead_m);
+  btw_json_num(js, info->kin_max_lead_m);
   fprintf(js, ", \"max_accel_ms2\": ");
-  json_num(js, info->kin_max_accel);
+  btw_json_num(js, info->kin_max_accel);
   fprintf(js, "},\n  \"wall_s\": ");
-  json_num(js, info->wall_s);
+  btw_json_num(js, info->wall_s);
   fprintf(js, ",\n  \"wall_s_by_part\": {\"traffic\": %.3f, \"kinematics\": %.3f, \"solver\": %.3f, "
               "\"recorder\": %.3f}",
           info->time_traffic, info->time_kin, info->time_solver, info->time_record);

@@ -246,16 +246,6 @@ const sj_val *sj_at(const sj_val *v, size_t i) {
   return v && v->t == SJ_ARR && i < v->n ? &v->items[i] : NULL;
 }
 
-void sj_write_str(FILE *f, const char *s) {
-  fputc('"', f);
-  for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
-    if (*p == '"' || *p == '\\') fprintf(f, "\\%c", *p);
-    else if (*p < 0x20 || *p == 0x7F) fprintf(f, "\\u%04x", *p);
-    else fputc(*p, f);
-  }
-  fputc('"', f);
-}
-
 void sj_write_num(FILE *f, const sj_val *v) {
   fputs(v && v->t == SJ_NUM ? v->s : "null", f);
 }

@@ -34,8 +34,6 @@ const sj_val *sj_get(const sj_val *v, const char *key);
 /* Item i of an array (NULL when out of range or not an array). */
 const sj_val *sj_at(const sj_val *v, size_t i);
 
-/* Write `s` as a JSON string (quotes, escapes). */
-void sj_write_str(FILE *f, const char *s);
 /* Write a number or null value as it was read (anything else: null). */
 void sj_write_num(FILE *f, const sj_val *v);
 

@@ -110,4 +110,11 @@ const char *btw_outdir_partial_path(const btw_outdir *od);
 /* Write the provenance header to any stream (e.g. stdout tables). */
 void btw_provenance_write(FILE *f, const btw_provenance *prov);
 
+/* JSON values of btwsim's outputs (summary.json, sweep.json): a string
+ * quoted with '"', '\\' and every control byte and DEL escaped (NULL is
+ * ""); a number with 9 significant digits, which a double read back keeps
+ * to its float-level meaning, and null when not finite (JSON has no NaN). */
+void btw_json_str(FILE *f, const char *s);
+void btw_json_num(FILE *f, double v);
+
 #endif /* BTW_IO_H */
