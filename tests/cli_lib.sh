@@ -35,3 +35,26 @@ expect_error() {
   pass "$name: $(cat stderr.txt)"
 }
 finish() { if [ "$fails" -gt 0 ]; then echo "$fails check(s) failed" >&2; exit 1; fi; echo "all checks passed"; }
+# short_ring_study WARMUP STEPS DURATION [ROAD_ATTRS] [TRAFFIC_BODY] [RUN_BODY]
+# prints the small study most end-to-end tests of `run`, `sweep` and
+# `report` share: sumo_scenarios/short_ring as a periodic ring at
+# occupancy 0.3 (WARMUP and STEPS rule steps), the simply supported beam,
+# year 8, DURATION s recorded after a 5 s settle at dt 5 ms, seed 4.
+short_ring_study() {
+  local warmup=$1 steps=$2 duration=$3 road=${4:-} tbody=${5:-} rbody=${6:-} t r
+  if [ -n "$tbody" ]; then t=">
+    $tbody
+  </traffic>"; else t="/>"; fi
+  if [ -n "$rbody" ]; then r=">
+    $rbody
+  </run>"; else r="/>"; fi
+  cat <<XML
+<btwsim name="short ring" seed="4">
+  <traffic sumocfg="$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" route="approach_in bridge approach_out"
+           boundary="periodic" occupancy="0.3" warmup="$warmup" steps="$steps"$t
+  <bridge file="$SRC/configs/bridges/ss_beam.xml"/>
+  <road year="8"${road:+ $road}/>
+  <run duration="$duration" settle="${SHORT_RING_SETTLE:-5}" dt="0.005" zoneBefore="100" zoneAfter="20"$r
+</btwsim>
+XML
+}

@@ -11,19 +11,7 @@ source "$(dirname "$0")/../cli_lib.sh"
 CHROMIUM=/usr/bin/chromium
 [ -x "$CHROMIUM" ] || die "$CHROMIUM is missing (Debian's chromium: tools/setup.sh installs it)"
 
-cat > ring.xml <<XML
-<btwsim name="short ring" seed="4">
-  <traffic sumocfg="$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" route="approach_in bridge approach_out"
-           boundary="periodic" occupancy="0.3" warmup="60" steps="120">
-    <output spaceTime="true" statsInterval="60"/>
-  </traffic>
-  <bridge file="$SRC/configs/bridges/ss_beam.xml"/>
-  <road year="8"/>
-  <run duration="20" settle="5" dt="0.005" zoneBefore="100" zoneAfter="20">
-    <seatHistory count="1"/>
-  </run>
-</btwsim>
-XML
+short_ring_study 60 120 20 '' '<output spaceTime="true" statsInterval="60"/>' '<seatHistory count="1"/>' > ring.xml
 "$BTW" run ring.xml -o r --quiet --set road.year=13 --set 'name=ring <i id="inj">&' 2> run.err || die "run exited $? ($(cat run.err))"
 [ -f r/spacetime.csv ] || die "the run wrote no spacetime.csv: $(ls r)"
 "$BTW" report r > rep.txt 2> rep.err || die "report exited $? ($(cat rep.err))"

@@ -7,15 +7,7 @@
 # reported folder, a folder above it, or another output.
 source "$(dirname "$0")/../cli_lib.sh"
 
-cat > ring.xml <<XML
-<btwsim name="short ring" seed="4">
-  <traffic sumocfg="$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" route="approach_in bridge approach_out"
-           boundary="periodic" occupancy="0.3" warmup="60" steps="120"/>
-  <bridge file="$SRC/configs/bridges/ss_beam.xml"/>
-  <road year="8"/>
-  <run duration="20" settle="5" dt="0.005" zoneBefore="100" zoneAfter="20"/>
-</btwsim>
-XML
+short_ring_study 60 120 20 > ring.xml
 "$BTW" run ring.xml -o r --quiet 2> run.err || die "run exited $? ($(cat run.err))"
 "$BTW" traffic ring.xml -o tr --quiet > /dev/null 2> tr.err || die "traffic exited $? ($(cat tr.err))"
 

@@ -9,15 +9,7 @@
 # --partial, and then says INCOMPLETE.
 source "$(dirname "$0")/../cli_lib.sh"
 
-cat > ring.xml <<XML
-<btwsim name="short ring" seed="4">
-  <traffic sumocfg="$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" route="approach_in bridge approach_out"
-           boundary="periodic" occupancy="0.3" warmup="60" steps="120"/>
-  <bridge file="$SRC/configs/bridges/ss_beam.xml"/>
-  <road year="8"/>
-  <run duration="20" settle="5" dt="0.005" zoneBefore="100" zoneAfter="20"/>
-</btwsim>
-XML
+short_ring_study 60 120 20 > ring.xml
 mkdir -p sw/cases
 for occ in 0.2 0.3; do
   for seat in present simplified; do

@@ -9,19 +9,7 @@
 # another changes it; seat histories are readable by `btwsim comfort`.
 source "$(dirname "$0")/../cli_lib.sh"
 
-cat > ring.xml <<XML
-<btwsim name="short ring" seed="4">
-  <traffic sumocfg="$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" route="approach_in bridge approach_out"
-           boundary="periodic" occupancy="0.3" warmup="60" steps="120">
-    <output spaceTime="true" statsInterval="60"/>
-  </traffic>
-  <bridge file="$SRC/configs/bridges/ss_beam.xml"/>
-  <road year="8"/>
-  <run duration="40" settle="5" dt="0.005" zoneBefore="100" zoneAfter="20">
-    <seatHistory count="2"/>
-  </run>
-</btwsim>
-XML
+short_ring_study 60 120 40 '' '<output spaceTime="true" statsInterval="60"/>' '<seatHistory count="2"/>' > ring.xml
 "$BTW" run ring.xml -o a > a.txt 2> a.err || die "run exited $? ($(cat a.err))"
 for f in PROVENANCE bridge.csv crossings.csv classes.csv summary.json; do
   [ -f "a/$f" ] || die "missing a/$f: $(ls a)"

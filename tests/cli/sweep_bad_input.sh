@@ -10,15 +10,7 @@
 # the run refuses fails alone: the sweep goes on, writes the table with
 # that row "failed" and its error, and exits 1.
 source "$(dirname "$0")/../cli_lib.sh"
-cat > ring.xml <<XML
-<btwsim name="short ring" seed="4">
-  <traffic sumocfg="$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" route="approach_in bridge approach_out"
-           boundary="periodic" occupancy="0.3" warmup="20" steps="60"/>
-  <bridge file="$SRC/configs/bridges/ss_beam.xml"/>
-  <road year="8" length="330"/>
-  <run duration="4" settle="2" dt="0.005" zoneBefore="100" zoneAfter="20"/>
-</btwsim>
-XML
+SHORT_RING_SETTLE=2 short_ring_study 20 60 4 'length="330"' > ring.xml
 sweep() { # sweep NAME BODY: a sweep file over ring.xml
   printf '<sweep study="ring.xml">\n%s\n</sweep>\n' "$2" > "$1"
 }

@@ -8,15 +8,7 @@
 # comfort); the folder holds what docs/sweep.md lists.
 source "$(dirname "$0")/../cli_lib.sh"
 set -e
-cat > ring.xml <<XML
-<btwsim name="short ring" seed="4">
-  <traffic sumocfg="$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" route="approach_in bridge approach_out"
-           boundary="periodic" occupancy="0.3" warmup="20" steps="60"/>
-  <bridge file="$SRC/configs/bridges/ss_beam.xml"/>
-  <road year="8" length="330"/>
-  <run duration="6" settle="2" dt="0.005" zoneBefore="100" zoneAfter="20"/>
-</btwsim>
-XML
+SHORT_RING_SETTLE=2 short_ring_study 20 60 6 'length="330"' > ring.xml
 cat > s.sweep.xml <<'XML'
 <sweep name="ring 2x2" study="ring.xml">
   <param path="traffic.occupancy" values="0.2 0.3"/>
