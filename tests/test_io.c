@@ -69,7 +69,7 @@ static char *slurp(const char *path) {
 /* A complete run into `dir` with one data file. */
 static int run(btw_ctx *ctx, const char *dir) {
   btw_outdir *od = NULL;
-  int rc = btw_outdir_open(ctx, dir, &prov, &od);
+  int rc = btw_outdir_open(ctx, dir, &prov, 0, &od);
   if (rc) return rc;
   FILE *f = btw_outdir_file(ctx, od, "data.csv");
   assert_non_null(f);
@@ -196,7 +196,7 @@ static void test_partial_folder_only_when_ours(void **state) {
   assert_false(exists("mine"));
   /* a failed btwsim run's partial folder is replaced by the next run */
   btw_outdir *od = NULL;
-  assert_int_equal(btw_outdir_open(&ctx, "out", &prov, &od), 0);
+  assert_int_equal(btw_outdir_open(&ctx, "out", &prov, 0, &od), 0);
   btw_outdir_abort(od, "boom");
   assert_string_equal(slurp("out.partial/FAILED"), "boom\n");
   assert_int_equal(run(&ctx, "out"), 0);
@@ -211,10 +211,10 @@ static void test_running_partial_not_taken(void **state) {
   btw_ctx ctx;
   btw_ctx_init(&ctx);
   btw_outdir *first = NULL, *second = NULL;
-  assert_int_equal(btw_outdir_open(&ctx, "out", &prov, &first), 0);
+  assert_int_equal(btw_outdir_open(&ctx, "out", &prov, 0, &first), 0);
   FILE *f = btw_outdir_file(&ctx, first, "data.csv");
   assert_non_null(f);
-  assert_int_equal(btw_outdir_open(&ctx, "out", &prov, &second), BTW_EINVAL);
+  assert_int_equal(btw_outdir_open(&ctx, "out", &prov, 0, &second), BTW_EINVAL);
   assert_null(second);
   assert_non_null(strstr(ctx.message, "being written by another btwsim run"));
   assert_true(exists("out.partial/data.csv"));
@@ -262,7 +262,7 @@ static void test_failed_marker_from_the_start(void **state) {
   btw_ctx ctx;
   btw_ctx_init(&ctx);
   btw_outdir *od = NULL;
-  assert_int_equal(btw_outdir_open(&ctx, "out", &prov, &od), 0);
+  assert_int_equal(btw_outdir_open(&ctx, "out", &prov, 0, &od), 0);
   const char *t = slurp("out.partial/FAILED");
   assert_non_null(t);
   assert_non_null(strstr(t, "has not finished"));
@@ -287,7 +287,7 @@ static void test_failed_write_named_at_once(void **state) {
   btw_ctx ctx;
   btw_ctx_init(&ctx);
   btw_outdir *od = NULL;
-  assert_int_equal(btw_outdir_open(&ctx, "out", &prov, &od), 0);
+  assert_int_equal(btw_outdir_open(&ctx, "out", &prov, 0, &od), 0);
   FILE *ok = btw_outdir_file(&ctx, od, "ok.csv");
   FILE *f = btw_outdir_file(&ctx, od, "data.csv");
   assert_non_null(ok);

@@ -295,7 +295,7 @@ int btw_cmd_comfort(int argc, char **argv) {
     goto done;
   }
   btw_provenance prov = {"comfort", cli.input, conf_text, ctx.seed};
-  if ((rc = btw_outdir_open(&ctx, outpath, &prov, &od))) goto done;
+  if ((rc = btw_outdir_open(&ctx, outpath, &prov, cli.force ? BTW_OUTDIR_FORCE : 0, &od))) goto done;
   FILE *csv = btw_outdir_file(&ctx, od, "comfort.csv");
   FILE *txt = csv ? btw_outdir_file(&ctx, od, "comfort.txt") : NULL;
   if (!csv || !txt) {

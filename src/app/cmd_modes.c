@@ -206,7 +206,7 @@ int btw_cmd_modes(int argc, char **argv) {
   dump = btw_config_dump(&ctx, cfg);
   btw_provenance prov = {.command = "modes", .study_file = cli.input, .config_text = dump,
                          .seed = ctx.seed};
-  if (!dir || !dump || (rc = btw_outdir_open(&ctx, dir, &prov, &od))) {
+  if (!dir || !dump || (rc = btw_outdir_open(&ctx, dir, &prov, cli.force ? BTW_OUTDIR_FORCE : 0, &od))) {
     if (!rc) rc = ctx.status ? ctx.status : BTW_ENOMEM;
     goto done;
   }

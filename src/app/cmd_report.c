@@ -442,7 +442,7 @@ int btw_cmd_report(int argc, char **argv) {
   char desc[PATH_MAX + 64];
   snprintf(desc, sizeof desc, "report of the %s folder %s (%s)", j.kind, j.dir, j.state);
   btw_provenance prov = {.command = "report", .study_file = j.dir, .config_text = desc, .seed = 0};
-  if ((rc = btw_outdir_open(&ctx, out, &prov, &od))) goto done;
+  if ((rc = btw_outdir_open(&ctx, out, &prov, cli.force ? BTW_OUTDIR_FORCE : 0, &od))) goto done;
   const char *tmp = getenv("TMPDIR");
   if (!(stage = btw_strdup_printf(&ctx, "%s/btwsim-report-XXXXXX", tmp && *tmp ? tmp : "/tmp"))) {
     rc = ctx.status;

@@ -324,7 +324,7 @@ int btw_cmd_ride(int argc, char **argv) {
   if (!rc) {
     dump = btw_config_dump(&ctx, j.cfg);
     btw_provenance prov = {.command = "ride", .study_file = cli.input, .config_text = dump, .seed = ctx.seed};
-    rc = dump ? btw_outdir_open(&ctx, outdir, &prov, &j.od) : ctx.status;
+    rc = dump ? btw_outdir_open(&ctx, outdir, &prov, cli.force ? BTW_OUTDIR_FORCE : 0, &j.od) : ctx.status;
   }
   if (!rc) {
     rc = simulate(&j);

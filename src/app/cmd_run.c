@@ -1096,7 +1096,7 @@ int btw_cmd_run(int argc, char **argv) {
   btw_provenance prov = {.command = "run", .study_file = j.study_text, .config_text = dump, .seed = ctx.seed};
   if (!rc && !resume) {
     if (!(outdir = btw_app_output_dir(&ctx, &cli))) rc = ctx.status ? ctx.status : BTW_ENOMEM;
-    if (!rc) rc = btw_outdir_open(&ctx, outdir, &prov, &j.od);
+    if (!rc) rc = btw_outdir_open(&ctx, outdir, &prov, cli.force ? BTW_OUTDIR_FORCE : 0, &j.od);
     if (!rc) rc = make_recorder(&j);
     /* the checkpoint's names listed now, so the MANIFEST does not depend on
      * when the first one is written */

@@ -319,7 +319,7 @@ int btw_cmd_traffic(int argc, char **argv) {
     dump = btw_config_dump(&ctx, job.cfg);
     btw_provenance prov = {.command = fundamental ? "traffic --fundamental" : "traffic",
                            .study_file = cli.input, .config_text = dump, .seed = ctx.seed};
-    rc = dump ? btw_outdir_open(&ctx, outdir, &prov, &job.od) : ctx.status;
+    rc = dump ? btw_outdir_open(&ctx, outdir, &prov, cli.force ? BTW_OUTDIR_FORCE : 0, &job.od) : ctx.status;
   }
   if (!rc) {
     rc = fundamental ? run_fundamental(&job) : run_single(&job);

@@ -193,7 +193,7 @@ int btw_cmd_wind(int argc, char **argv) {
   }
   dump = btw_config_dump(&ctx, j.cfg);
   btw_provenance prov = {.command = "wind", .study_file = cli.input, .config_text = dump, .seed = ctx.seed};
-  if ((rc = dump ? btw_outdir_open(&ctx, dir, &prov, &od) : ctx.status)) goto done;
+  if ((rc = dump ? btw_outdir_open(&ctx, dir, &prov, cli.force ? BTW_OUTDIR_FORCE : 0, &od) : ctx.status)) goto done;
   if ((rc = write_outputs(&j, od))) goto done;
   rc = btw_outdir_commit(&ctx, od);
   od = NULL;

@@ -43,8 +43,13 @@ typedef struct btw_provenance {
 typedef struct btw_outdir btw_outdir;
 
 /* Check DIR (trailing '/' ignored) and DIR.partial as above, remove a
- * btwsim DIR.partial, create a new one with MANIFEST, FAILED and PROVENANCE. */
-int btw_outdir_open(btw_ctx *ctx, const char *final_path, const btw_provenance *prov,
+ * btwsim DIR.partial, create a new one with MANIFEST, FAILED and PROVENANCE.
+ * flags BTW_OUTDIR_FORCE (the program's --force): a DIR or DIR.partial that
+ * is not btwsim's, or holds a file it did not write, is renamed to the first
+ * free NAME.kept, NAME.kept.1, … with a warning instead of refused; nothing
+ * is deleted either way. */
+#define BTW_OUTDIR_FORCE 1u
+int btw_outdir_open(btw_ctx *ctx, const char *final_path, const btw_provenance *prov, unsigned flags,
                     btw_outdir **out);
 /* Open DIR.partial/<name> for writing, with the provenance header written.
  * `name` is a plain file name (letters, digits, '_', '-', '+', '.'; not

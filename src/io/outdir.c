@@ -189,8 +189,34 @@ out:
  * holds only the files its MANIFEST lists.  0 when removed or absent; else
  * `status` with a message that says what was found and that nothing was
  * deleted.  With dry_run nothing is removed (the checks only). */
+/* --force: a folder that is not btwsim's is kept, renamed to the first
+ * free DIR.kept, DIR.kept.1, …, and the run goes on.  Renaming deletes and
+ * overwrites nothing, so "never replace what btwsim did not write" holds
+ * with --force too; a link, a protected folder or a folder another run is
+ * writing stays refused. */
+static int keep_foreign(btw_ctx *ctx, const char *dir, const char *role, int status, const char *why) {
+  for (int k = 0; k < 1000; k++) {
+    char *kept = k ? btw_strdup_printf(ctx, "%s.kept.%d", dir, k) : btw_strdup_printf(ctx, "%s.kept", dir);
+    if (!kept) return BTW_ENOMEM;
+    struct stat st;
+    int taken = lstat(kept, &st) == 0 || errno != ENOENT;
+    int rc = 0;
+    if (!taken) {
+      if (rename(dir, kept) == 0)
+        btw_warn(ctx, "%s '%s' %s: kept as '%s' (--force); btwsim writes a new '%s'", role, dir, why, kept, dir);
+      else
+        rc = btw_fail(ctx, status, "%s '%s' %s, and renaming it to '%s' (--force) failed: %s", role, dir, why, kept,
+                      strerror(errno));
+    }
+    btw_free(kept);
+    if (!taken) return rc;
+  }
+  return btw_fail(ctx, status, "%s '%s' %s, and '%s.kept' to '%s.kept.999' are all taken (--force)", role, dir, why,
+                  dir, dir);
+}
+
 static int remove_btwsim_folder(btw_ctx *ctx, const char *dir, const char *role, int status,
-                                int dry_run) {
+                                int dry_run, int force) {
   struct stat st;
   if (lstat(dir, &st) != 0) {
     if (errno == ENOENT) return 0;
@@ -213,11 +239,14 @@ static int remove_btwsim_folder(btw_ctx *ctx, const char *dir, const char *role,
   if (m == 2)
     return btw_fail(ctx, status, "%s '%s' is being written by another btwsim run: nothing was "
                                  "deleted; wait for it or name another folder with -o", role, dir);
+  if (m > 0 && force) return keep_foreign(ctx, dir, role, status, "is not a btwsim output");
   if (m > 0)
     return btw_fail(ctx, status,
                     "%s '%s' exists and is not a btwsim output (no btwsim MANIFEST in it): "
-                    "nothing was deleted; move it away or name another folder with -o", role, dir);
+                    "nothing was deleted; move it away, name another folder with -o, or give --force "
+                    "to keep it under another name", role, dir);
   int rc = 0;
+  char *foreign = NULL; /* with force: the first file btwsim did not write (rc 1) */
   DIR *d = opendir(dir);
   if (!d) rc = btw_fail(ctx, status, "cannot read %s '%s': %s", role, dir, strerror(errno));
   for (struct dirent *e; !rc && d && (e = readdir(d));) {
@@ -230,12 +259,24 @@ static int remove_btwsim_folder(btw_ctx *ctx, const char *dir, const char *role,
     }
     int regular = lstat(p, &st) == 0 && S_ISREG(st.st_mode);
     btw_free(p);
-    if (!listing_has(&l, n) || !regular)
-      rc = btw_fail(ctx, status,
-                    "%s '%s' holds '%s', which btwsim did not write there: nothing was deleted; "
-                    "move it away or name another folder with -o", role, dir, n);
+    if (!listing_has(&l, n) || !regular) {
+      if (force) foreign = btw_strdup(ctx, n), rc = foreign ? 1 : BTW_ENOMEM;
+      else
+        rc = btw_fail(ctx, status,
+                      "%s '%s' holds '%s', which btwsim did not write there: nothing was deleted; "
+                      "move it away, name another folder with -o, or give --force to keep it under "
+                      "another name", role, dir, n);
+    }
   }
   if (d) closedir(d);
+  if (rc == 1) {
+    char *why = btw_strdup_printf(ctx, "holds '%s', which btwsim did not write there", foreign);
+    rc = why ? keep_foreign(ctx, dir, role, status, why) : BTW_ENOMEM;
+    btw_free(why);
+    btw_free(foreign);
+    listing_free(&l);
+    return rc;
+  }
   for (size_t i = 0; !rc && !dry_run && i <= l.n; i++) {
     char *p = btw_strdup_printf(ctx, "%s/%s", dir, i < l.n ? l.names[i] : MANIFEST_NAME);
     if (!p) {
@@ -362,8 +403,9 @@ static int start_folder(btw_ctx *ctx, btw_outdir *od) {
   return rc;
 }
 
-int btw_outdir_open(btw_ctx *ctx, const char *final_path, const btw_provenance *prov,
+int btw_outdir_open(btw_ctx *ctx, const char *final_path, const btw_provenance *prov, unsigned flags,
                     btw_outdir **out) {
+  const int force = (flags & BTW_OUTDIR_FORCE) != 0;
   *out = NULL;
   if (!final_path) final_path = "";
   btw_outdir *od = btw_calloc(ctx, 1, sizeof *od);
@@ -383,8 +425,8 @@ int btw_outdir_open(btw_ctx *ctx, const char *final_path, const btw_provenance *
   if (!rc) rc = check_name(ctx, od->final_path);
   /* an existing DIR is checked now (bad input, before any work) and replaced
    * at commit; an existing DIR.partial only if it is btwsim's */
-  if (!rc) rc = remove_btwsim_folder(ctx, od->final_path, "output folder", BTW_EINVAL, 1);
-  if (!rc) rc = remove_btwsim_folder(ctx, od->partial_path, "partial output folder", BTW_EINVAL, 0);
+  if (!rc) rc = remove_btwsim_folder(ctx, od->final_path, "output folder", BTW_EINVAL, 1, force);
+  if (!rc) rc = remove_btwsim_folder(ctx, od->partial_path, "partial output folder", BTW_EINVAL, 0, force);
   if (!rc && mkdir(od->partial_path, 0777) != 0)
     rc = btw_fail(ctx, BTW_EIO, "cannot create output folder '%s': %s", od->partial_path,
                   strerror(errno));
@@ -521,7 +563,7 @@ int btw_outdir_commit(btw_ctx *ctx, btw_outdir *od) {
     note_failure(od, MANIFEST_NAME, errno);
   if (od->failed_name[0]) rc = fail_write(ctx, od);
   /* the folder may have changed during the run: the same checks again */
-  if (!rc) rc = remove_btwsim_folder(ctx, od->final_path, "output folder", BTW_EIO, 0);
+  if (!rc) rc = remove_btwsim_folder(ctx, od->final_path, "output folder", BTW_EIO, 0, 0);
   if (!rc) {
     close(od->failed_fd);
     od->failed_fd = -1;

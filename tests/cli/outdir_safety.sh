@@ -1,7 +1,11 @@
 # The output folder never costs a user a file (issue 9): btwsim removes only
 # folders it can prove it wrote (a btwsim MANIFEST listing every file), never
 # the current folder, a folder above it, or anything behind a symbolic link;
-# an empty -o and a missing parent folder are bad input (exit 2).
+# an empty -o and a missing parent folder are bad input (exit 2).  With
+# --force a folder that is not btwsim's is kept under another name
+# (DIR.kept, DIR.kept.1, ...) and the run goes on: nothing is deleted or
+# overwritten; links, protected folders and folders being written stay
+# refused.
 source "$(dirname "$0")/../cli_lib.sh"
 # 230 s at 1 kHz: long enough for ISO 2631-1 (no short-record warning)
 awk 'BEGIN { print "t,ax,ay,az"; for (i = 0; i < 230000; i++)
@@ -64,4 +68,28 @@ check "own folder replaced" test $? = 0 -a -s real/comfort.csv -a ! -e real.part
 echo "mine" > real/notes.txt
 refuse "own folder with a user's file" "'real' holds 'notes.txt', which btwsim did not write" -o real
 check "the user's file in it kept" test -s real/notes.txt -a -s real/comfort.csv
+
+# --force keeps what btwsim did not write under a new name and goes on.
+force_ok() { # NAME DIR: the run with --force succeeds and warns of DIR.kept*
+  local name=$1 dir=$2
+  "$BTW" comfort "$REC" -o "$dir" --force >/dev/null 2>"$WORK/err.txt"
+  local rc=$?
+  if [ $rc != 0 ]; then fail "$name: exit $rc ($(cat "$WORK/err.txt"))"; return; fi
+  if ! grep -q "(--force); btwsim writes a new" "$WORK/err.txt"; then fail "$name: no warning: $(cat "$WORK/err.txt")"; return; fi
+  pass "$name: $(grep -- '--force' "$WORK/err.txt")"
+}
+force_ok "--force on a foreign folder" mine
+check "--force: the foreign folder kept whole as mine.kept" test -s mine.kept/data.txt -a -s mine.kept/PROVENANCE
+check "--force: mine is btwsim's now" grep -qx "comfort.csv" mine/MANIFEST
+echo keep2 > mine/extra.txt
+force_ok "--force on btwsim's folder with a user's file" mine
+check "--force: the second keep is mine.kept.1, the first untouched" \
+  test -s mine.kept.1/extra.txt -a -s mine.kept.1/comfort.csv -a -s mine.kept/data.txt
+force_ok "--force on a foreign DIR.partial" other
+check "--force: other.partial kept as other.partial.kept" test -s other.partial.kept/sub/data.txt -a -s other/comfort.csv
+refuse "--force on a symbolic link" "output folder 'link' is a symbolic link" -o link --force
+check "--force on a link: the link and target intact" test -L link -a -s real/comfort.csv
+mkdir sub && cd sub
+refuse "--force on the current folder" "is the current folder, a folder above it" -o "$PWD" --force
+cd "$WORK"
 finish
