@@ -194,7 +194,10 @@ double btw_comfort_accuracy(const btw_comfort *c);
  * with it and '_', ' ', '[' or '('; case ignored); without one a row is
  * exactly t, ax, ay, az.  Every row is checked: the field count, finite
  * numbers, time increasing, each interval within 25 % of the first.  The
- * file is read once, front to back, in large blocks: a pipe works.  Numbers
+ * file is read once, front to back, into one buffer: a regular file's size
+ * (up to the cap below), 64 KiB for a pipe, grown for long lines to at most
+ * 2 BTW_COMFORT_LINE_MAX bytes; so a pipe works and memory never grows with
+ * the file's length.  Numbers
  * are read exactly as strtod() reads them (exact faster paths for decimals
  * of up to 19 digits).  Lines may be up to BTW_COMFORT_LINE_MAX bytes. */
 #define BTW_COMFORT_LINE_MAX (1 << 20)
@@ -216,7 +219,9 @@ int btw_comfort_reader_open(btw_ctx *ctx, const char *path, const char *const na
 /* Up to max rows into t[], ax[], ay[], az[] (m/s^2 as in the file); *n rows
  * read, 0 at the end of the file.  Errors: BTW_EINVAL "PATH:LINE: ..." for
  * a bad row (with a hint for ';' files with decimal commas), BTW_EIO "PATH:
- * read error: ..."; after an error the reader returns it again. */
+ * read error: ...", BTW_ENOMEM "PATH: out of memory for a line of more than
+ * N bytes" (the buffer could not grow); after an error the reader returns it
+ * again. */
 int btw_comfort_reader_read(btw_comfort_reader *r, double *t, double *ax, double *ay, double *az,
                             size_t max, size_t *n);
 void btw_comfort_reader_info(const btw_comfort_reader *r, btw_comfort_record_info *info);

@@ -1,11 +1,24 @@
 /* record.c — the reader of acceleration records (t, ax, ay, az text files).
  *
  * Invariants: the file is read once, front to back, with read(2) into one
- * buffer of 2 BTW_COMFORT_LINE_MAX bytes, so a pipe works and nothing grows
- * with the file; a line is parsed where it lies in the buffer (no copy, no
- * getline); `line` counts every physical line, skipped ones too, so a
- * message names the line an editor shows; the first error is kept and
+ * buffer, so a pipe works; a line is parsed where it lies in the buffer (no
+ * copy, no getline); `line` counts every physical line, skipped ones too, so
+ * a message names the line an editor shows; the first error is kept and
  * returned again.
+ *
+ * The buffer: a regular file's size plus one byte (so the first refill also
+ * sees the end of the file), anything else (a pipe) BUF_START, never more
+ * than BUF_MAX = 2 BTW_COMFORT_LINE_MAX.  After a refill has moved the
+ * unparsed tail to the front, the buffer doubles (up to BUF_MAX) when the
+ * tail fills more than half of it, so a read always has room for at least
+ * half a buffer and a partial line (at most BTW_COMFORT_LINE_MAX) always
+ * fits beside more data.  So the buffer grows only for a line longer than
+ * half of it (or a file that grows while it is read), at most
+ * log2(BUF_MAX / start) times per reader (5 from BUF_START), never with the
+ * number of lines; memory is bounded by BUF_MAX whatever the file's length.
+ * Why not always BUF_MAX: a 2 MiB block per record costs its page faults on
+ * every record read (under ASan, which maps such blocks afresh each time,
+ * 10 ms a record).
  *
  * Numbers: a field is a number if strtod() reads all of it; the value is the
  * one strtod() gives, bit for bit (the correctly rounded one).  Two exact
@@ -36,12 +49,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "comfort_impl.h"
 
 #define MAX_FIELDS 256
-#define BUF_SIZE (2 * BTW_COMFORT_LINE_MAX)
+#define BUF_MAX ((size_t)2 * BTW_COMFORT_LINE_MAX)
+#define BUF_START ((size_t)64 << 10)
 
 /* ---- numbers ------------------------------------------------------------ */
 static const double POW10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
@@ -173,7 +188,8 @@ struct btw_comfort_reader {
   btw_ctx *ctx;
   char *path; /* copy, for messages */
   int fd;
-  char *buf;       /* BUF_SIZE + 1 */
+  char *buf;       /* cap + 1 bytes (one to spare after the data) */
+  size_t cap;      /* BUF_START .. BUF_MAX, or a regular file's size + 1 */
   char *cur, *end; /* unparsed bytes */
   int eof;
   int status;      /* first error, returned again */
@@ -232,12 +248,10 @@ int btw_comfort_reader_open(btw_ctx *ctx, const char *path, const char *const na
     if (strcmp(n, defaults[k])) r->defaults = 0;
   }
   r->path = btw_strdup_printf(ctx, "%s", path);
-  r->buf = r->path ? btw_calloc(ctx, 1, BUF_SIZE + 1) : NULL;
-  if (!r->buf) {
+  if (!r->path) {
     btw_comfort_reader_close(r);
     return BTW_ENOMEM;
   }
-  r->cur = r->end = r->buf;
   r->info.dt_min = INFINITY;
   r->ld = long_path_works();
   r->fd = open(path, O_RDONLY | O_CLOEXEC);
@@ -246,6 +260,15 @@ int btw_comfort_reader_open(btw_ctx *ctx, const char *path, const char *const na
     btw_comfort_reader_close(r);
     return rc;
   }
+  struct stat st;
+  r->cap = BUF_START;
+  if (fstat(r->fd, &st) == 0 && S_ISREG(st.st_mode))
+    r->cap = (uintmax_t)st.st_size < BUF_MAX ? (size_t)st.st_size + 1 : BUF_MAX;
+  if (!(r->buf = btw_calloc(ctx, 1, r->cap + 1))) {
+    btw_comfort_reader_close(r);
+    return BTW_ENOMEM;
+  }
+  r->cur = r->end = r->buf;
 #ifdef POSIX_FADV_SEQUENTIAL
   (void)posix_fadvise(r->fd, 0, 0, POSIX_FADV_SEQUENTIAL);
 #endif
@@ -266,14 +289,26 @@ void btw_comfort_reader_info(const btw_comfort_reader *r, btw_comfort_record_inf
   info->line = r->line;
 }
 
-/* Move the unparsed tail to the front and read more: 0, or an error. */
+/* Move the unparsed tail to the front, make room (the header says when the
+ * buffer grows) and read more: 0, or an error. */
 static int refill(btw_comfort_reader *r) {
   size_t left = (size_t)(r->end - r->cur);
   if (r->cur != r->buf) memmove(r->buf, r->cur, left);
+  if (left > r->cap / 2 && r->cap < BUF_MAX) {
+    size_t cap = r->cap < BUF_MAX / 2 ? 2 * r->cap : BUF_MAX;
+    char *buf = btw_realloc(r->ctx, r->buf, cap + 1);
+    if (!buf) {
+      r->status = btw_fail(r->ctx, BTW_ENOMEM, "%s: out of memory for a line of more than %zu bytes",
+                           r->path, left);
+      return r->status;
+    }
+    r->buf = buf;
+    r->cap = cap;
+  }
   r->cur = r->buf;
   r->end = r->buf + left;
-  while (!r->eof && (size_t)(r->end - r->buf) < BUF_SIZE) {
-    ssize_t got = read(r->fd, r->end, BUF_SIZE - (size_t)(r->end - r->buf));
+  while (!r->eof && (size_t)(r->end - r->buf) < r->cap) {
+    ssize_t got = read(r->fd, r->end, r->cap - (size_t)(r->end - r->buf));
     if (got < 0) {
       if (errno == EINTR) continue;
       r->status = btw_fail(r->ctx, BTW_EIO, "%s: read error: %s", r->path, strerror(errno));
