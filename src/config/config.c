@@ -305,6 +305,63 @@ done:
   return rc;
 }
 
+/* ---- compiled schemas ---------------------------------------------------- */
+/* A cache maps a schema path, as validate() resolves it, to the schema
+ * compiled from it.  Only successful parses are kept, so a schema that does
+ * not load is reported at every load, as without a cache.  Sharing one
+ * compiled schema between validations is libxml2's own usage (xmllint
+ * --schema validates any number of files with one): a validation context
+ * holds all that a validation changes, and with a schema given it does not
+ * assemble further schemas from xsi:schemaLocation, so nothing a document
+ * says reaches the cached schema. */
+typedef struct schema_entry {
+  char *path;
+  xmlSchemaPtr schema;
+} schema_entry;
+
+struct btw_schema_cache {
+  schema_entry *entries;
+  size_t n, cap;
+};
+
+int btw_schema_cache_create(btw_ctx *ctx, btw_schema_cache **out) {
+  *out = btw_calloc(ctx, 1, sizeof **out);
+  return *out ? 0 : btw_fail(ctx, BTW_ENOMEM, "out of memory");
+}
+
+void btw_schema_cache_destroy(btw_schema_cache *c) {
+  if (!c) return;
+  for (size_t i = 0; i < c->n; i++) {
+    xmlSchemaFree(c->entries[i].schema);
+    btw_free(c->entries[i].path);
+  }
+  btw_free(c->entries);
+  btw_free(c);
+}
+
+size_t btw_schema_cache_count(const btw_schema_cache *c) { return c ? c->n : 0; }
+
+static xmlSchemaPtr cache_find(const btw_schema_cache *c, const char *path) {
+  for (size_t i = 0; c && i < c->n; i++)
+    if (!strcmp(c->entries[i].path, path)) return c->entries[i].schema;
+  return NULL;
+}
+
+/* Keep s under path: 0 (the cache owns s), or BTW_ENOMEM (the caller still does). */
+static int cache_add(btw_ctx *ctx, btw_schema_cache *c, const char *path, xmlSchemaPtr s) {
+  if (c->n == c->cap) {
+    size_t cap = c->cap ? 2 * c->cap : 2;
+    schema_entry *e = btw_realloc(ctx, c->entries, cap * sizeof *e);
+    if (!e) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
+    c->entries = e;
+    c->cap = cap;
+  }
+  char *copy = btw_strdup(ctx, path);
+  if (!copy) return btw_fail(ctx, BTW_ENOMEM, "out of memory");
+  c->entries[c->n++] = (schema_entry){copy, s};
+  return 0;
+}
+
 static int validate(btw_ctx *ctx, const btw_config *cfg, const char *schema) {
   char *default_schema = NULL;
   if (!schema) {
@@ -314,14 +371,32 @@ static int validate(btw_ctx *ctx, const btw_config *cfg, const char *schema) {
   }
   xml_errbuf eb;
   memset(&eb, 0, sizeof eb);
-  xmlSchemaParserCtxtPtr spc = xmlSchemaNewParserCtxt(schema);
-  if (spc) xmlSchemaSetParserStructuredErrors(spc, collect_structured, &eb);
-  xmlSchemaPtr s = spc ? xmlSchemaParse(spc) : NULL;
+  btw_schema_cache *cache = ctx->schemas;
+  xmlSchemaPtr s = cache_find(cache, schema);
+  int owned = !s; /* 1: parsed here, freed here unless the cache takes it */
+  xmlSchemaParserCtxtPtr spc = NULL;
+  /* a schema file that cannot be read is an "I/O warning" to libxml2's
+   * generic handler (stderr): caught for the call, as in parse_file */
+  xmlGenericErrorFunc old_handler = xmlGenericError;
+  void *old_data = xmlGenericErrorContext;
+  xmlSetGenericErrorFunc(&eb, collect_generic);
+  if (!s) {
+    spc = xmlSchemaNewParserCtxt(schema);
+    if (spc) xmlSchemaSetParserStructuredErrors(spc, collect_structured, &eb);
+    s = spc ? xmlSchemaParse(spc) : NULL;
+  }
   int rc = 0;
   if (!s) {
     rc = btw_fail(ctx, BTW_EIO, "%s: cannot load the schema (%s); is BTW_DATA_DIR right?", schema,
-                  eb.have ? eb.text : "unreadable");
-  } else {
+                  eb.have ? eb.text : eb.generic[0] ? eb.generic : "unreadable");
+  } else if (owned && cache) {
+    if ((rc = cache_add(ctx, cache, schema, s))) xmlSchemaFree(s), s = NULL;
+    else owned = 0;
+  }
+  if (s) {
+    /* what the schema's parse said is not about the study (and a cached
+     * schema's parse said nothing now) */
+    memset(&eb, 0, sizeof eb); /* (still the generic handler's buffer) */
     xmlSchemaValidCtxtPtr vc = xmlSchemaNewValidCtxt(s);
     xmlSchemaSetValidStructuredErrors(vc, collect_structured, &eb);
     int v = vc ? xmlSchemaValidateDoc(vc, cfg->doc) : -1;
@@ -334,9 +409,10 @@ static int validate(btw_ctx *ctx, const btw_config *cfg, const char *schema) {
                       eb.have ? eb.text : " does not match the schema");
     }
     xmlSchemaFreeValidCtxt(vc);
-    xmlSchemaFree(s);
+    if (owned) xmlSchemaFree(s);
   }
   if (spc) xmlSchemaFreeParserCtxt(spc);
+  xmlSetGenericErrorFunc(old_data, old_handler);
   btw_free(default_schema);
   return rc;
 }

@@ -34,6 +34,31 @@ typedef struct btw_cfg_node btw_cfg_node; /* an element of the document */
  * nothing is fetched from the network. */
 int btw_config_load(btw_ctx *ctx, const char *path, const char *const *overrides,
                     size_t n_overrides, const char *schema, btw_config **out);
+/* ---- compiled schemas ---------------------------------------------------
+ * Compiling the XSD (btwsim.xsd and the section schemas it includes) costs
+ * ten times what validating a study with it does (a load of the default
+ * study: 6-7 ms with, 0.5-0.8 ms without the compile, in the ASan fuzz
+ * build).  A program that loads many studies (a sweep: the study, its
+ * bridge and wind descriptions, for every point) lends its context a cache,
+ *     btw_schema_cache *sc;  btw_schema_cache_create(ctx, &sc);
+ *     ctx->schemas = sc;  ...  ctx->schemas = NULL;  btw_schema_cache_destroy(sc);
+ * and btw_config_load then compiles each schema path (as it resolves it:
+ * `schema`, or the default one under btw_data_dir()) once, keeps it, and
+ * validates every later document with it.  Messages are the same as
+ * without a cache; a schema that does not load is not kept (every load
+ * reports it again).  The cache assumes the schema files do not change
+ * while it lives.  The program owns the cache: it outlives every context
+ * that points at it, and one thread at a time uses it (its list is not
+ * locked; libxml2 only reads a compiled schema while validating).  A
+ * context without a cache (ctx->schemas NULL, btw_ctx_init's default)
+ * compiles the schema for every document, as before. */
+typedef struct btw_schema_cache btw_schema_cache;
+int btw_schema_cache_create(btw_ctx *ctx, btw_schema_cache **out);
+/* Frees every compiled schema; accepts NULL. */
+void btw_schema_cache_destroy(btw_schema_cache *c);
+/* How many schemas it holds (0 for NULL). */
+size_t btw_schema_cache_count(const btw_schema_cache *c);
+
 /* Parse an XML file that btwsim does not validate (a SUMO network), under
  * the same rules; read it with the navigation and typed accessors below.
  * `what` names the file in messages ("SUMO network"; NULL: "XML file"). */

@@ -81,10 +81,11 @@ typedef struct btw_ctx {
   volatile sig_atomic_t *stop;  /* set to the signal number by the program's handler; NULL: never */
   btw_alloc_fn alloc;        /* the allocator; NULL: btw_alloc_default      */
   void *alloc_ud;            /* its first argument                          */
+  struct btw_schema_cache *schemas; /* compiled XSDs the program lends (config.h); NULL: none */
 } btw_ctx;
 
 /* A context with no error, normal verbosity, seed 1, logging to stderr,
- * stop NULL, the default allocator. */
+ * stop NULL, the default allocator, no schema cache. */
 void btw_ctx_init(btw_ctx *ctx);
 
 /* ---- stopping on request ------------------------------------------------ */

@@ -7,7 +7,9 @@
  * shipped schema (btw_config_load, as every command does); a valid one is
  * dumped (the provenance header) and read by the <traffic>, <road>,
  * <comfort> and <wind> readers, which do their own range checks.  Paths in
- * it resolve in the private folder, where nothing else exists.
+ * it resolve in the private folder, where nothing else exists.  The XSD
+ * is compiled once per process (fuzz_schemas), as a sweep lends its
+ * context a cache; every input still has its own context.
  */
 #include <string.h>
 
@@ -39,6 +41,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   const char *path = fuzz_file("study.xml", part[0], len[0]);
   btw_ctx ctx;
   fuzz_ctx(&ctx);
+  fuzz_schemas(&ctx); /* a fresh context, the XSD compiled once (fuzz_util.c: why that is safe) */
   btw_config *cfg = NULL;
   int rc = btw_config_load(&ctx, path, csets, n_sets, NULL, &cfg);
   fuzz_check(&ctx, rc, "btw_config_load");
@@ -63,5 +66,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   }
   btw_config_destroy(cfg);
   for (size_t i = 0; i < n_sets; i++) free(sets[i]);
+  fuzz_schemas_check();
   return 0;
 }

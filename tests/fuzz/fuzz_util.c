@@ -1,6 +1,24 @@
-/* fuzz_util.c — the private folder, quiet contexts and input splitting of
- * the fuzz targets (fuzz_util.h).  The folder is the one piece of process
- * state here: made on first use, emptied and removed at exit. */
+/* fuzz_util.c — the private folder, quiet contexts, the schema cache and
+ * input splitting of the fuzz targets (fuzz_util.h).  The folder and the
+ * schema cache are the process state here: made on first use, removed and
+ * freed at exit.
+ *
+ * Why the schema cache does not weaken the study target.  Every input still
+ * gets a fresh context (fuzz_ctx): a context carries the last error and
+ * status, and one kept across inputs would carry them from one input to the
+ * next (a failure without a message could pass on the previous message), so
+ * the contexts are not shared — only the cache is lent to each.  What the
+ * cache keeps between inputs is the schema compiled from the shipped XSD,
+ * and nothing an input controls: the targets always pass schema NULL (the
+ * default path, one key), the XSD files are the repository's, and a
+ * validation only reads a compiled schema (its state lives in the
+ * validation context, freed per input; libxml2 assembles no further schema
+ * from a document's xsi:schemaLocation when it is given one).  Leaks stay
+ * visible: whatever a load allocates apart from the compiled schema is
+ * freed by the end of the input or is a leak as before; the compiled schema
+ * is reachable from `schemas` (LSan does not count it) and freed at exit.
+ * The one thing reachability would hide — the cache growing per input,
+ * e.g. a key that never matches — is what fuzz_schemas_check() aborts on. */
 #define _POSIX_C_SOURCE 200809L
 #include "fuzz_util.h"
 
@@ -16,6 +34,8 @@
 
 #include <libxml/xmlerror.h>
 
+#include "config.h"
+
 #define MAX_NAMES 8
 
 /* every name a target writes (fuzz_file), to clean a dead run's folder */
@@ -23,6 +43,7 @@ static const char *const file_names[] = {"study.xml", "routes.rou.xml", "bridge.
                                          "nodes.txt", "modes.txt", "freqs.txt", "vtypes.xml",
                                          "record.csv"};
 
+static btw_schema_cache *schemas;
 static char dir[512];
 static char paths[MAX_NAMES][600];
 static size_t n_paths;
@@ -32,6 +53,8 @@ static void cleanup(void) {
   for (size_t i = 0; i < n_paths; i++) unlink(paths[i]);
   if (dir[0]) rmdir(dir);
   if (devnull) fclose(devnull);
+  btw_schema_cache_destroy(schemas);
+  schemas = NULL;
 }
 
 const char *fuzz_dir(void) {
@@ -80,6 +103,24 @@ void fuzz_ctx(btw_ctx *ctx) {
   ctx->verbosity = BTW_QUIET;
   if (!devnull && !(devnull = fopen("/dev/null", "w"))) abort();
   ctx->log = devnull;
+}
+
+void fuzz_schemas(btw_ctx *ctx) {
+  if (!schemas) {
+    btw_ctx c;
+    btw_ctx_init(&c);
+    if (btw_schema_cache_create(&c, &schemas)) abort();
+    fuzz_dir(); /* registers cleanup() with atexit */
+  }
+  ctx->schemas = schemas;
+}
+
+void fuzz_schemas_check(void) {
+  if (btw_schema_cache_count(schemas) > 1) {
+    fprintf(stderr, "fuzz: the schema cache holds %zu schemas, expected at most 1\n",
+            btw_schema_cache_count(schemas));
+    abort();
+  }
 }
 
 const char *fuzz_file(const char *name, const void *data, size_t n) {

@@ -25,6 +25,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 /* A quiet context (no log output, seed 1). */
 void fuzz_ctx(btw_ctx *ctx);
+/* Lend ctx the process's schema cache (config.h; made on first use, freed
+ * at exit): the shipped XSD is compiled once per process, not per input.
+ * fuzz_schemas_check() aborts if the cache holds more than the one schema
+ * the targets use (fuzz_util.c says why that matters). */
+void fuzz_schemas(btw_ctx *ctx);
+void fuzz_schemas_check(void);
 /* Write `n` bytes to `name` in the private folder; returns its path (valid
  * until the next call with the same name; at most 8 names per target). */
 const char *fuzz_file(const char *name, const void *data, size_t n);
