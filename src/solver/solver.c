@@ -605,15 +605,32 @@ static void bridge_history(btw_solver *s) {
     cblas_dgemv(CblasColMajor, CblasNoTrans, (int)nb, (int)nb, 1.0, s->loads.C_add, (int)nb, s->r, 1, 1.0, s->hb, 1);
 }
 
+/* A nonzero info of LAPACKE_dgetrs as a btwsim error.  With valid
+ * arguments (ours are) LAPACKE refuses only a NaN, which its NaN check
+ * finds before solving: -5 in the factors, -8 in the right-hand side (the
+ * modal forces); b is then left unsolved. */
+static int getrs_failed(btw_ctx *ctx, lapack_int info, const char *what, double t) {
+  return btw_fail(ctx, BTW_ENUMERIC,
+                  "solver: LAPACKE_dgetrs (%s) returned %d at t = %.4f s: %s; check the time step, the wind "
+                  "and the loads",
+                  what, (int)info, t,
+                  info == -8   ? "the modal forces are not finite (NaN)"
+                  : info == -5 ? "the factored matrix is not finite (NaN)"
+                               : "invalid argument");
+}
+
 /* q_out = Keff⁻¹ (h_b + f) */
-static void bridge_solve(const btw_solver *s, const double *f, double *q_out) {
+static int bridge_solve(btw_ctx *ctx, const btw_solver *s, const double *f, double *q_out, double t) {
   const size_t nb = s->nb;
   for (size_t k = 0; k < nb; k++) q_out[k] = s->hb[k] + f[k];
-  if (s->keff_lu)
-    LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)nb, 1, s->keff_lu, (lapack_int)nb, s->keff_piv, q_out,
-                   (lapack_int)nb);
-  else
+  if (s->keff_lu) {
+    lapack_int info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)nb, 1, s->keff_lu, (lapack_int)nb,
+                                     s->keff_piv, q_out, (lapack_int)nb);
+    if (info) return getrs_failed(ctx, info, "the bridge's Newmark step", t);
+  } else {
     for (size_t k = 0; k < nb; k++) q_out[k] /= s->keff_diag[k];
+  }
+  return 0;
 }
 
 static void newmark_rates(const btw_solver *s, const double *q, const double *qd, const double *qdd, const double *qn,
@@ -737,9 +754,9 @@ static int step_fast(btw_ctx *ctx, btw_solver *s, double t1) {
    * has little left to correct; without a history, constant acceleration */
   if (s->n_f == 2) {
     for (size_t k = 0; k < nb; k++) s->r[k] = 2 * s->f1[k] - s->f2[k];
-    bridge_solve(s, s->r, s->qn);
+    if ((rc = bridge_solve(ctx, s, s->r, s->qn, t1))) return rc;
   } else if (s->n_f == 1) {
-    bridge_solve(s, s->f1, s->qn);
+    if ((rc = bridge_solve(ctx, s, s->f1, s->qn, t1))) return rc;
   } else {
     for (size_t k = 0; k < nb; k++) s->qn[k] = s->q[k] + s->p.dt * s->qd[k] + 0.25 * s->p.dt * s->p.dt * s->qdd[k];
   }
@@ -755,7 +772,7 @@ static int step_fast(btw_ctx *ctx, btw_solver *s, double t1) {
       if (sl->pub.joined || !sl->on_deck) continue;
       add_wheel_modal_forces(s, sl, btw_vehicle_integ_trial_wheels(sl->it), s->fb);
     }
-    bridge_solve(s, s->fb, s->qnew);
+    if ((rc = bridge_solve(ctx, s, s->fb, s->qnew, t1))) return rc;
     for (size_t k = 0; k < nb; k++) s->r[k] = s->qnew[k] - s->qn[k];
     double rn = norm_inf(s->r, nb), scale = norm_inf(s->qnew, nb) + 1e-9;
     res = rn / scale;
@@ -978,7 +995,7 @@ static int step_decoupled(btw_ctx *ctx, btw_solver *s, double t1) {
         if (sl->w[w].on_deck)
           for (size_t k = 0; k < nb; k++) s->fb[k] -= sl->w[w].f_static * sl->w[w].rows[4 * k];
     }
-    bridge_solve(s, s->fb, s->qn);
+    if ((rc = bridge_solve(ctx, s, s->fb, s->qn, t1))) return rc;
     newmark_rates(s, s->q, s->qd, s->qdd, s->qn, s->qdn, NULL, nb);
   }
   for (size_t a = 0; a < s->n_active; a++) {
@@ -1135,7 +1152,12 @@ int btw_solver_start(btw_ctx *ctx, btw_solver *s, double t0, size_t n, const btw
       }
       if (Kf) {
         memcpy(s->qnew, s->fb, nb * sizeof *s->qnew);
-        LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)nb, 1, Kf, (lapack_int)nb, piv, s->qnew, (lapack_int)nb);
+        lapack_int info =
+            LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)nb, 1, Kf, (lapack_int)nb, piv, s->qnew, (lapack_int)nb);
+        if (info) {
+          rc = getrs_failed(ctx, info, "the static equilibrium of the start", t0);
+          break;
+        }
       } else {
         for (size_t k = 0; k < nb; k++) s->qnew[k] = s->fb[k] / s->kdiag[k];
       }
