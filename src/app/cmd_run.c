@@ -822,9 +822,12 @@ static int run_loop(run_job *j, double *t0_out, double *t_end_out) {
   if (!j->started || btw_solver_time(j->solver) < j->t_end - 1e-6)
     return btw_fail(ctx, BTW_EINTERNAL, "the traffic ended at t = %g s before the dynamics reached %g s",
                     f ? f->t_s : btw_solver_time(j->solver), j->t_end);
+  /* SUMO's incidents do not change the rule's cells, which the dynamics
+   * follows: the results stand; each was warned when it happened (with the
+   * vehicles and the time), the totals go to the user and summary.json */
   if (btw_traffic_collisions(j->traffic) || btw_traffic_teleports(j->traffic))
-    return btw_fail(ctx, BTW_EINTERNAL, "SUMO reported %ld collisions and %ld teleports",
-                    btw_traffic_collisions(j->traffic), btw_traffic_teleports(j->traffic));
+    btw_warn(ctx, "SUMO reported %ld collisions and %ld teleports in the run (counted in summary.json)",
+             btw_traffic_collisions(j->traffic), btw_traffic_teleports(j->traffic));
   return 0;
 }
 
@@ -1167,7 +1170,9 @@ int btw_cmd_run(int argc, char **argv) {
                        .complete = !stopped, .stopped = stopped ? why : NULL,
                        .t_reached_s = btw_solver_time(j.solver), .checkpoints = j.ckpt_count,
                        .checkpoint_wall_s = j.ckpt_cost, .checkpoint_bytes = j.ckpt_bytes,
-                       .resumed = j.resumed};
+                       .resumed = j.resumed, .sumo = j.traffic != NULL,
+                       .sumo_collisions = j.traffic ? btw_traffic_collisions(j.traffic) : 0,
+                       .sumo_teleports = j.traffic ? btw_traffic_teleports(j.traffic) : 0};
       info.time_traffic = j.time_traffic, info.time_kin = j.time_kin, info.time_solver = j.time_solver,
       info.time_record = j.time_record;
       btw_debug(&ctx, "run: wall time %.1f s: traffic %.1f s, kinematics %.1f s, solver %.1f s, recorder %.1f s, "

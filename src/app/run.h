@@ -97,6 +97,8 @@ typedef struct run_info {
   double checkpoint_wall_s;          /* wall s they took */
   double checkpoint_bytes;           /* size of the last one */
   int resumed;                       /* the run went on from a checkpoint */
+  int sumo;                          /* 1: SUMO traffic (0: prescribed) */
+  long sumo_collisions, sumo_teleports; /* SUMO's incidents since the start */
 } run_info;
 
 /* Close the crossings still on the deck (as incomplete), write classes.csv
