@@ -6,6 +6,8 @@
  *  - The demand of its route and additional files: every <flow>, <vehicle>
  *    and <trip> (children of the root), as a rate on a departure lane, so
  *    the open boundary can say how many vehicles were asked for.
+ *  - Their <vType>s (children of the root): id, file, line and minGap as
+ *    written, so a vType the ring cannot take is named where it is.
  * File lists are split on ',' and ';' as SUMO does; relative names are
  * relative to the .sumocfg's folder.  Read with btw_config_read_plain: no
  * network, no DTD, no entities (a <!DOCTYPE> is refused), so SUMO is never
@@ -26,6 +28,11 @@
 
 void btw_scenario_clear(btw_scenario *sc) {
   btw_free(sc->flows);
+  for (size_t i = 0; i < sc->n_vtypes; i++) {
+    btw_scenario_vtype *v = &sc->vtypes[i];
+    btw_free(v->id), btw_free(v->file), btw_free(v->min_gap);
+  }
+  btw_free(sc->vtypes);
   memset(sc, 0, sizeof *sc);
 }
 
@@ -83,16 +90,53 @@ static int depart_lane(btw_ctx *ctx, int *rc, xmlNode *n) {
   return lane;
 }
 
-/* The demand of one route or additional file (sc NULL: only parsed, so
- * that a file btwsim refuses never reaches SUMO). */
-static int read_demand(btw_ctx *ctx, const char *path, btw_scenario *sc) {
+static int add_vtype(btw_ctx *ctx, btw_scenario *sc, const char *path, xmlNode *n) {
+  int rc = 0;
+  char *id = attr(ctx, &rc, n, "id");
+  if (!id) return rc; /* no id: SUMO refuses it itself */
+  if (sc->n_vtypes == sc->cap_vtypes) {
+    size_t cap = sc->cap_vtypes ? 2 * sc->cap_vtypes : 8;
+    btw_scenario_vtype *g = btw_realloc(ctx, sc->vtypes, cap * sizeof *g);
+    if (!g) {
+      btw_free(id);
+      return btw_fail(ctx, BTW_ENOMEM, "out of memory");
+    }
+    sc->vtypes = g;
+    sc->cap_vtypes = cap;
+  }
+  btw_scenario_vtype v = {.id = id, .file = btw_strdup(ctx, path), .line = (int)xmlGetLineNo(n),
+                          .min_gap = attr(ctx, &rc, n, "minGap")};
+  if (!v.file && !rc) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
+  if (rc) {
+    btw_free(v.id), btw_free(v.file), btw_free(v.min_gap);
+    return rc;
+  }
+  sc->vtypes[sc->n_vtypes++] = v;
+  return 0;
+}
+
+const btw_scenario_vtype *btw_scenario_vtype_find(const btw_scenario *sc, const char *id) {
+  for (size_t i = sc->n_vtypes; i-- > 0;)
+    if (!strcmp(sc->vtypes[i].id, id)) return &sc->vtypes[i];
+  return NULL;
+}
+
+/* The vTypes and, when `demand`, the demand of one route or additional
+ * file (sc NULL: only parsed, so that a file btwsim refuses never reaches
+ * SUMO). */
+static int read_demand(btw_ctx *ctx, const char *path, btw_scenario *sc, int demand) {
   btw_config *cfg = NULL;
-  xmlDocPtr doc = read_xml(ctx, path, sc ? "SUMO route file" : "SUMO input file", &cfg);
+  xmlDocPtr doc = read_xml(ctx, path, demand ? "SUMO route file" : "SUMO input file", &cfg);
   if (!doc) return ctx->status;
   int rc = 0;
   for (xmlNode *n = sc ? xmlDocGetRootElement(doc)->children : NULL; n && !rc; n = n->next) {
     if (n->type != XML_ELEMENT_NODE) continue;
     const char *name = (const char *)n->name;
+    if (!strcmp(name, "vType")) {
+      rc = add_vtype(ctx, sc, path, n);
+      continue;
+    }
+    if (!demand) continue;
     btw_scenario_flow f = {.lane = depart_lane(ctx, &rc, n), .begin_s = 0, .end_s = 0, .rate_per_s = 0,
                            .line = (int)xmlGetLineNo(n)};
     if (!strcmp(name, "vehicle") || !strcmp(name, "trip")) {
@@ -131,9 +175,9 @@ static int read_demand(btw_ctx *ctx, const char *path, btw_scenario *sc) {
   return rc;
 }
 
-/* The files of one option element, each checked (and read for demand when
- * `demand`). */
-static int option_files(btw_ctx *ctx, const char *sumocfg, xmlNode *opt, int demand,
+/* The files of one option element, each checked (and, for route and
+ * additional files, `routes`, read for vTypes and, when `demand`, demand). */
+static int option_files(btw_ctx *ctx, const char *sumocfg, xmlNode *opt, int routes, int demand,
                         btw_scenario *sc) {
   int rc = 0;
   char *value = attr(ctx, &rc, opt, "value");
@@ -154,7 +198,7 @@ static int option_files(btw_ctx *ctx, const char *sumocfg, xmlNode *opt, int dem
       rc = btw_fail(ctx, BTW_EINVAL, "%s:%ld: <%s value='%s'>: cannot open %s: %s", sumocfg,
                     xmlGetLineNo(opt), (const char *)opt->name, w, path, strerror(errno));
     else
-      rc = read_demand(ctx, path, demand ? sc : NULL);
+      rc = read_demand(ctx, path, routes ? sc : NULL, demand);
     btw_free(path);
   }
   btw_free(value);
@@ -179,7 +223,7 @@ int btw_scenario_read(btw_ctx *ctx, const char *sumocfg, int with_demand, btw_sc
       if (o->type != XML_ELEMENT_NODE) continue;
       for (size_t k = 0; k < sizeof files / sizeof *files && !rc; k++)
         if (!strcmp((const char *)o->name, files[k].name))
-          rc = option_files(ctx, sumocfg, o, with_demand && files[k].demand, sc);
+          rc = option_files(ctx, sumocfg, o, files[k].demand, with_demand && files[k].demand, sc);
     }
   }
   btw_config_destroy(cfg);

@@ -69,6 +69,7 @@ struct btw_sumo {
   std::vector<int> edge_first_lane;
   std::vector<std::string> vtype_ids;
   std::vector<double> vtype_len;
+  std::vector<double> vtype_min_gap;
   std::unordered_map<std::string, int> vtype_index;
   std::vector<std::string> slot_ids;
   std::vector<int> slot_vtype;
@@ -533,6 +534,7 @@ struct Backend : btw_sumo {
       vtype_index[t] = (int)vtype_ids.size();
       vtype_ids.push_back(t);
       vtype_len.push_back(S::VehicleType::getLength(t));
+      vtype_min_gap.push_back(S::VehicleType::getMinGap(t));
     }
   }
 
@@ -864,6 +866,7 @@ int btw_sumo_edge_find(const btw_sumo *s, const char *id) {
 size_t btw_sumo_vtype_count(const btw_sumo *s) { return s->vtype_ids.size(); }
 const char *btw_sumo_vtype_id(const btw_sumo *s, int t) { return s->vtype_ids[(size_t)t].c_str(); }
 double btw_sumo_vtype_length(const btw_sumo *s, int t) { return s->vtype_len[(size_t)t]; }
+double btw_sumo_vtype_min_gap(const btw_sumo *s, int t) { return s->vtype_min_gap[(size_t)t]; }
 int btw_sumo_vtype_find(const btw_sumo *s, const char *id) {
   auto it = s->vtype_index.find(id);
   return it == s->vtype_index.end() ? -1 : it->second;

@@ -236,6 +236,7 @@ struct btw_traffic {
   int rule_only;
   long switch_step;
   int *start_front;      /* per vehicle: front before the rule step being switched */
+  size_t n_placed;       /* the ring's vehicles, as populate_ring placed them */
   btw_scenario scn;      /* open boundary: the demand of the route files */
   long inserted[3];      /* open boundary: vehicles that entered, lanes 0, 1, all */
 };
@@ -330,6 +331,33 @@ static int setup_road(btw_ctx *ctx, btw_traffic *t, const btw_traffic_config *tc
   return 0;
 }
 
+/* The ring's vTypes need minGap 0: btwsim inserts the ring's vehicles where
+ * the rule has them (at t = 0 on random cells, or where the rule-only
+ * warm-up left them), often cell to cell, and SUMO inserts no vehicle
+ * closer than its minGap to another (it drops it, or refuses it at the
+ * switch).  The CA's gap is in whole cells: a vehicle's spacing is its
+ * length in cells.  Checked as the files say before SUMO starts, and as
+ * SUMO has it after loading (a vType btwsim did not see in the files). */
+#define RING_MIN_GAP_WHY                                                                        \
+  "the periodic boundary needs minGap=\"0\" (btwsim inserts the ring's vehicles cell to cell, " \
+  "and SUMO refuses to insert a vehicle closer than its minGap to another)"
+
+static int check_ring_min_gap_files(btw_ctx *ctx, const btw_traffic *t, const btw_traffic_config *tc) {
+  for (size_t c = 0; c < tc->n_classes; c++) {
+    const btw_scenario_vtype *v = btw_scenario_vtype_find(&t->scn, tc->class_vtype[c]);
+    if (!v) continue;
+    if (!v->min_gap)
+      return btw_fail(ctx, BTW_EINVAL, "%s:%d: <vType id='%s'> has no attribute 'minGap' (SUMO's default is 2.5 m): "
+                      RING_MIN_GAP_WHY, v->file, v->line, v->id);
+    char *end = NULL;
+    double g = strtod(v->min_gap, &end);
+    if (end == v->min_gap || *end || g != 0)
+      return btw_fail(ctx, BTW_EINVAL, "%s:%d: <vType id='%s'> attribute 'minGap' = '%s': " RING_MIN_GAP_WHY,
+                      v->file, v->line, v->id, v->min_gap);
+  }
+  return 0;
+}
+
 static int setup_classes(btw_ctx *ctx, btw_traffic *t, const btw_traffic_config *tc) {
   size_t nv = btw_sumo_vtype_count(t->sumo);
   t->class_of_vtype = btw_malloc(ctx, (nv + 1) * sizeof *t->class_of_vtype);
@@ -361,6 +389,9 @@ static int setup_classes(btw_ctx *ctx, btw_traffic *t, const btw_traffic_config 
     if (fabs(len - round(len)) > 1e-9 || round(len) < 1)
       return btw_fail(ctx, BTW_EINVAL, "vType '%s': length %g m is not a whole number of %g m cells",
                       tc->class_vtype[c], btw_sumo_vtype_length(t->sumo, vt), tc->cell_m);
+    if (tc->boundary == BTW_BOUNDARY_PERIODIC && btw_sumo_vtype_min_gap(t->sumo, vt) != 0)
+      return btw_fail(ctx, BTW_EINVAL, "%s: vType '%s' has minGap %g m in SUMO: " RING_MIN_GAP_WHY, tc->sumocfg,
+                      tc->class_vtype[c], btw_sumo_vtype_min_gap(t->sumo, vt));
     t->class_of_vtype[vt] = (int)c;
     t->class_len[c] = (int)round(len);
   }
@@ -477,6 +508,7 @@ static int populate_ring(btw_ctx *ctx, btw_traffic *t, const btw_traffic_config 
   btw_free(lane_of);
   btw_free(used);
   if (rc) return rc;
+  t->n_placed = n;
   btw_debug(ctx, "traffic: %zu vehicles on %d cells x %d lanes (occupancy %.4f)", n, L, lanes,
             (double)occupied / ((double)L * lanes));
   return 0;
@@ -507,6 +539,7 @@ int btw_traffic_create(btw_ctx *ctx, const btw_traffic_config *tc, btw_traffic *
   if (!t->rng || !t->rng_place) rc = ctx->status;
   /* missing scenario files are bad input, found before SUMO starts */
   if (!rc) rc = btw_scenario_read(ctx, tc->sumocfg, tc->boundary == BTW_BOUNDARY_OPEN, &t->scn);
+  if (!rc && tc->boundary == BTW_BOUNDARY_PERIODIC) rc = check_ring_min_gap_files(ctx, t, tc);
   if (!rc) rc = btw_sumo_open(ctx, &so, &t->sumo);
   if (!rc) rc = setup_road(ctx, t, tc);
   if (!rc) rc = setup_classes(ctx, t, tc);
@@ -731,8 +764,8 @@ int btw_traffic_step(btw_ctx *ctx, btw_traffic *t, const btw_traffic_frame **fra
       return 0;
     }
     if ((rc = read_state(ctx, t, 1))) return rc;
-    if (t->cfg.boundary == BTW_BOUNDARY_PERIODIC && t->frame.n != t->st.n)
-      return btw_fail(ctx, BTW_EINTERNAL, "SUMO inserted %zu of the ring's vehicles", t->frame.n);
+    if (t->cfg.boundary == BTW_BOUNDARY_PERIODIC && t->frame.n != t->n_placed)
+      return btw_fail(ctx, BTW_EINTERNAL, "SUMO inserted %zu of the ring's %zu vehicles", t->frame.n, t->n_placed);
     *frame = &t->frame;
     return 0;
   }

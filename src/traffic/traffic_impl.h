@@ -17,15 +17,26 @@ typedef struct btw_scenario_flow {
   double begin_s, end_s, rate_per_s, number;
 } btw_scenario_flow;
 
+/* A <vType> of a route or additional file, as written (for messages that
+ * name the file and line). */
+typedef struct btw_scenario_vtype {
+  char *id, *file;
+  int line;
+  char *min_gap;     /* the minGap attribute as written; NULL when absent */
+} btw_scenario_vtype;
+
 typedef struct btw_scenario {
   size_t n_flows, cap;
   btw_scenario_flow *flows;
   size_t unknown;    /* sources without a fixed count (random period, triggered) */
+  size_t n_vtypes, cap_vtypes;
+  btw_scenario_vtype *vtypes;
 } btw_scenario;
 
 /* Check that the net, route and additional files of `sumocfg` exist
- * (BTW_EINVAL naming the .sumocfg line and the file otherwise) and, when
- * `with_demand`, read the demand of the route and additional files. */
+ * (BTW_EINVAL naming the .sumocfg line and the file otherwise), list the
+ * <vType>s of the route and additional files and, when `with_demand`, read
+ * their demand. */
 int btw_scenario_read(btw_ctx *ctx, const char *sumocfg, int with_demand, btw_scenario *sc);
 void btw_scenario_clear(btw_scenario *sc);
 /* Vehicles asked for on `lane` (-1: every source) from t = 0 to t_end_s,
@@ -33,5 +44,7 @@ void btw_scenario_clear(btw_scenario *sc);
 double btw_scenario_asked(const btw_scenario *sc, int lane, double t_end_s, double scale);
 /* Sources on `lane` (-1: all). */
 size_t btw_scenario_flows_on(const btw_scenario *sc, int lane);
+/* The last <vType> with that id (SUMO refuses a repeated one), or NULL. */
+const btw_scenario_vtype *btw_scenario_vtype_find(const btw_scenario *sc, const char *id);
 
 #endif /* BTW_TRAFFIC_IMPL_H */

@@ -1,25 +1,37 @@
 #!/bin/bash
 # SUMO's own failures during `btwsim traffic`:
 #  - collisions (vTypes whose minGap the cells do not keep, collision check
-#    at a full minGap, inserted with room, then bunched by the rule): each step's warning names the vehicles
-#    and the time, lanes.csv counts them, the run completes (exit 0);
+#    at a full minGap, on the open road: SUMO inserts them with room, then
+#    the rule bunches them, a high slowdown jamming them): each step's
+#    warning names the vehicles and the time, lanes.csv counts them, the run
+#    completes (exit 0).  (On the ring such a vType is refused before the
+#    run: errors.tsv traffic-vtype-mingap.)
 #  - the SUMO server killed mid-run (--traci): exit 1 at once (no hang), one
 #    line naming SUMO, the time and how it ended; DIR.partial/FAILED says so.
 source "$(dirname "$0")/../cli_lib.sh"
 export OPENBLAS_NUM_THREADS=1
 sed 's/minGap="0"/minGap="2.5" collisionMinGapFactor="1"/' "$SRC/vtypes/classes.xml" > classes.xml
-sed "s#short_ring.net.xml#$SRC/sumo_scenarios/short_ring/short_ring.net.xml#; s#\.\./\.\./vtypes/classes.xml#classes.xml#" \
-  "$SRC/sumo_scenarios/short_ring/short_ring.sumocfg" > ring.sumocfg
+cat > open.rou.xml <<XML
+<routes>
+  <route id="through" edges="approach_in bridge approach_out"/>
+  <flow id="sedan_slow" type="sedan" route="through" begin="0" end="1000" vehsPerHour="1800" departLane="0" departPos="7.5" departSpeed="max"/>
+  <flow id="sedan_fast" type="sedan" route="through" begin="0" end="1000" vehsPerHour="1800" departLane="1" departPos="7.5" departSpeed="max"/>
+</routes>
+XML
+cat > open.sumocfg <<XML
+<configuration><input><net-file value="$SRC/sumo_scenarios/short_ring/short_ring.net.xml"/>
+  <additional-files value="classes.xml"/><route-files value="open.rou.xml"/></input></configuration>
+XML
 cat > jam.xml <<XML
-<btwsim seed="4"><traffic sumocfg="ring.sumocfg" route="approach_in bridge approach_out" boundary="periodic"
-  occupancy="0.3" warmup="0" steps="30"/></btwsim>
+<btwsim seed="4"><traffic sumocfg="open.sumocfg" route="approach_in bridge approach_out" boundary="open"
+  warmup="10" steps="60"><rule p="0.8"/><mix><class vtype="sedan" share="1"/></mix></traffic></btwsim>
 XML
 for backend in libsumo traci; do
   opt=(); [ $backend = traci ] && opt=(--traci)
   "$BTW" traffic jam.xml -o "c_$backend" "${opt[@]}" > /dev/null 2> err.txt; rc=$?
   check "$backend collisions: the run completes ($(tail -1 err.txt))" test $rc = 0
   check "$backend collisions: a step's warning names the vehicles and the time" \
-    grep -Eq "^btwsim: warning: SUMO reports [0-9]+ collision\(s\) and 0 teleport\(s\) at t = [0-9]+ s: colliding 'v[0-9]+'(, 'v[0-9]+')+" err.txt
+    grep -Eq "^btwsim: warning: SUMO reports [0-9]+ collision\(s\) and 0 teleport\(s\) at t = [0-9]+ s: colliding '[^']+'(, '[^']+')+" err.txt
   n=$(sed -n 's/^btwsim: warning: SUMO reported \([0-9]*\) collisions and 0 teleports in the run (counted in lanes.csv)$/\1/p' err.txt)
   check "$backend collisions: the total is warned ($n)" test -n "$n" -a "${n:-0}" -gt 0
   check "$backend collisions: lanes.csv counts them" grep -q "^# SUMO incidents: $n collisions, 0 teleports$" "c_$backend/lanes.csv"
