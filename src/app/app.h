@@ -86,6 +86,11 @@ int btw_app_poll(btw_ctx *ctx, btw_outdir *od);
 
 /* spacetime.csv (spacetime.c): the header, then one row per vehicle of a
  * rule-step frame after the warm-up. */
+/* SUMO's text around an in-process load, captured by redirecting
+ * descriptors 1 and 2 to a scratch file (sumo_capture.c): give it as
+ * btw_traffic_config.capture. */
+extern const btw_sumo_capture btw_app_sumo_capture;
+
 void btw_app_spacetime_header(FILE *st, const btw_traffic *t, const btw_traffic_config *tc);
 void btw_app_spacetime_rows(FILE *st, const btw_traffic_frame *f, double cell_m);
 

@@ -255,7 +255,12 @@ static int read_prescribed(run_job *j) {
 static int setup_sumo(run_job *j) {
   btw_ctx *ctx = j->ctx;
   const btw_cfg_node *tr = btw_cfg_child(btw_config_root(j->cfg), "traffic");
+  /* the command line's (--gui, --traci, --verbose): reading the study's
+   * <traffic> starts from the defaults */
+  const int gui = j->tc.gui, traci = j->tc.use_traci, verbose = j->tc.verbose;
   int rc = btw_traffic_config_read(ctx, j->cfg, tr, &j->tc);
+  j->tc.gui = gui, j->tc.use_traci = traci, j->tc.verbose = verbose;
+  j->tc.capture = &btw_app_sumo_capture;
   if (rc) return rc;
   const char *st = NULL;
   if ((rc = btw_cfg_string(ctx, j->cfg, btw_cfg_child(tr, "output"), "spaceTime", "true", &st))) return rc;

@@ -304,6 +304,7 @@ int btw_cmd_traffic(int argc, char **argv) {
   job.tc.gui = gui;
   job.tc.use_traci = traci || gui;
   job.tc.verbose = ctx.verbosity >= BTW_VERBOSE;
+  job.tc.capture = &btw_app_sumo_capture;
   if (collisions && !(job.tc.collision_output = btw_strdup(&ctx, collisions)) && !rc) rc = ctx.status;
   if (!rc && collisions) { /* SUMO would refuse it only after loading, as a SUMO failure (exit 1) */
     char *dir = btw_strdup(&ctx, collisions);

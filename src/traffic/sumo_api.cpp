@@ -79,6 +79,7 @@ struct btw_sumo {
   int arrived_last = 0, collisions_last = 0, teleports_last = 0;
   std::string incidents;       // the vehicles of the last step's collisions and teleports
   double time = 0;
+  const btw_sumo_capture *capture = nullptr;  // the program's (sumo_api.h), or none
 
   // Name the vehicles of the step's collisions and teleports.
   void name_incidents(const std::vector<std::string> &colliding, const std::vector<std::string> &teleported);
@@ -136,6 +137,7 @@ static std::string one_line(const std::string &all) {
   return text;
 }
 
+#ifdef BTW_SUMO_TRACI
 static std::string read_all(std::FILE *f) {
   std::string text;
   if (!f) return text;
@@ -147,29 +149,22 @@ static std::string read_all(std::FILE *f) {
   std::fseek(f, 0, SEEK_END);
   return text;
 }
+#endif
 
-// Redirects stdout/stderr to a scratch file for its lifetime (or until
-// finish(), which returns what was written, on one line).  In-process SUMO
-// writes its errors to the terminal; this keeps them for the message.
+// SUMO's text of an in-process load, through the program's capture (the
+// process's descriptors are the program's: sumo_api.h), on one line.
 struct QuietStart {
-  int saved_out = -1, saved_err = -1;
-  std::FILE *scratch = nullptr;
-  explicit QuietStart(bool verbose) {
-    if (verbose || !(scratch = std::tmpfile())) return;
-    std::fflush(stdout), std::fflush(stderr);
-    saved_out = dup(1), saved_err = dup(2);
-    dup2(fileno(scratch), 1), dup2(fileno(scratch), 2);
+  const btw_sumo_capture *cap = nullptr;
+  explicit QuietStart(const btw_sumo_capture *c, bool verbose) {
+    if (!verbose && c && c->begin && c->end && c->begin(c->ud) == 0) cap = c;
   }
   std::string finish() {
-    if (saved_out < 0) return "";
-    std::fflush(stdout), std::fflush(stderr);
-    dup2(saved_out, 1), dup2(saved_err, 2);
-    ::close(saved_out), ::close(saved_err);
-    saved_out = -1;
-    std::string text = one_line(read_all(scratch));
-    std::fclose(scratch);
-    scratch = nullptr;
-    return text;
+    if (!cap) return "";
+    std::vector<char> text(1u << 16, '\0');
+    cap->end(cap->ud, text.data(), text.size());
+    text.back() = '\0';
+    cap = nullptr;
+    return one_line(text.data());
   }
   ~QuietStart() { finish(); }
 };
@@ -499,10 +494,11 @@ struct Backend : btw_sumo {
       throw std::runtime_error(ended.empty() ? e.what() : ended);
     }
 #else
-    // SUMO writes its own errors to the terminal: unless verbose, loading
-    // runs with stdout/stderr in a scratch file, whose text joins the error
-    // message when the load fails.
-    QuietStart quiet(opt->verbose != 0);
+    // SUMO writes its own errors to the process's stdout/stderr: unless
+    // verbose, the program's capture (if it gave one) keeps them, and their
+    // text joins the error message when the load fails.
+    capture = opt->capture;
+    QuietStart quiet(capture, opt->verbose != 0);
     try {
       S::Simulation::load(std::vector<std::string>(cmd.begin() + 1, cmd.end()));
     } catch (const std::exception &e) {
@@ -754,7 +750,7 @@ struct Backend : btw_sumo {
 #else
   void save_state(const std::string &path) override { S::Simulation::saveState(path); }
   void load_state(const std::string &path) override {
-    QuietStart quiet(false);
+    QuietStart quiet(capture, false);
     try {
       S::Simulation::loadState(path);
     } catch (const std::exception &e) {

@@ -10,7 +10,9 @@
  * of every vehicle in one call per step.  Every libsumo::TraCIException
  * becomes BTW_ESUMO with SUMO's message in the context; only a load that
  * SUMO refuses with its own "Error: " (the scenario's files or options) is
- * BTW_EINVAL, bad input.
+ * BTW_EINVAL, bad input — in process that text is seen only through the
+ * program's capture (btw_sumo_capture below); without one it goes to
+ * stderr and the failure is BTW_ESUMO.
  *
  * libtraci (use_traci): btwsim starts `sumo`/`sumo-gui` from PATH itself,
  * with fork/execve and an argument vector (no shell), on a listening socket
@@ -38,6 +40,24 @@ extern "C" {
 
 typedef struct btw_sumo btw_sumo;
 
+/* Capturing SUMO's own text around an in-process load (libsumo prints its
+ * errors on the process's stdout and stderr, which belong to the program,
+ * not to this library).  begin() is called just before SUMO loads (a
+ * scenario, or a checkpoint's state) and returns 0 when it captures; then
+ * end() is called after, and writes what was captured into text
+ * (NUL-terminated, at most size - 1 bytes), whose "Error:" lines join the
+ * failure's message.  No capture (NULL, or with `verbose`): the library
+ * touches no file descriptor and SUMO's text goes where the process's
+ * stdout and stderr go.  btwsim's capture is src/app's
+ * btw_app_sumo_capture (it redirects descriptors 1 and 2 to a scratch
+ * file).  Not used over libtraci: the SUMO server's output is its own
+ * (its child process's descriptors). */
+typedef struct btw_sumo_capture {
+  void *ud;
+  int (*begin)(void *ud);
+  void (*end)(void *ud, char *text, size_t size);
+} btw_sumo_capture;
+
 typedef struct btw_sumo_options {
   const char *sumocfg;          /* the scenario's .sumocfg */
   double step_length_s;         /* SUMO's --step-length */
@@ -46,6 +66,7 @@ typedef struct btw_sumo_options {
   int verbose;                  /* let SUMO print to the terminal */
   const char *collision_output; /* NULL or a file for --collision-output */
   const char *const *extra_args;/* NULL-terminated extra SUMO options, or NULL */
+  const btw_sumo_capture *capture; /* NULL: none (the object keeps the pointer) */
 } btw_sumo_options;
 
 /* Per-vehicle state of one step; arrays of `cap` entries owned by the caller

@@ -27,6 +27,7 @@
 
 #include "config.h"
 #include "core.h"
+#include "sumo_api.h"
 
 /* ---- the rule ---------------------------------------------------------- */
 enum btw_lane_change { BTW_LC_NONE = 0, BTW_LC_SYMMETRIC = 1 };
@@ -95,6 +96,9 @@ typedef struct btw_traffic_config {
   int sumo_warmup;
   char *collision_output;   /* NULL, or SUMO --collision-output file */
   char *class_where[BTW_MAX_CLASSES]; /* "study.xml:12: <class>" for messages; NULL: default mix */
+  /* SUMO's text at an in-process load (sumo_api.h); NULL: not captured, the
+   * library touches no file descriptor.  Borrowed: must outlive the traffic. */
+  const btw_sumo_capture *capture;
   struct {                  /* the <fundamental> sweep (periodic boundary) */
     double from, to;        /* occupancies, from <= to */
     long points, steps, warmup_steps; /* default: the run's warm-up; -1: 10 x cells */
