@@ -90,6 +90,10 @@ int btw_app_poll(btw_ctx *ctx, btw_outdir *od);
  * descriptors 1 and 2 to a scratch file (sumo_capture.c): give it as
  * btw_traffic_config.capture. */
 extern const btw_sumo_capture btw_app_sumo_capture;
+/* The environment's BTW_TRACI_TIMEOUT_S (seconds SUMO may stay silent over
+ * TraCI, sumo_api.h), 0 when unset; BTW_EINVAL when not a number in
+ * [0.1, 1e6]. */
+int btw_app_traci_timeout(btw_ctx *ctx, double *out);
 
 void btw_app_spacetime_header(FILE *st, const btw_traffic *t, const btw_traffic_config *tc);
 void btw_app_spacetime_rows(FILE *st, const btw_traffic_frame *f, double cell_m);

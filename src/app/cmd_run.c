@@ -261,6 +261,7 @@ static int setup_sumo(run_job *j) {
   int rc = btw_traffic_config_read(ctx, j->cfg, tr, &j->tc);
   j->tc.gui = gui, j->tc.use_traci = traci, j->tc.verbose = verbose;
   j->tc.capture = &btw_app_sumo_capture;
+  if (!rc) rc = btw_app_traci_timeout(ctx, &j->tc.traci_timeout_s);
   if (rc) return rc;
   const char *st = NULL;
   if ((rc = btw_cfg_string(ctx, j->cfg, btw_cfg_child(tr, "output"), "spaceTime", "true", &st))) return rc;

@@ -305,6 +305,7 @@ int btw_cmd_traffic(int argc, char **argv) {
   job.tc.use_traci = traci || gui;
   job.tc.verbose = ctx.verbosity >= BTW_VERBOSE;
   job.tc.capture = &btw_app_sumo_capture;
+  if (!rc) rc = btw_app_traci_timeout(&ctx, &job.tc.traci_timeout_s);
   if (collisions && !(job.tc.collision_output = btw_strdup(&ctx, collisions)) && !rc) rc = ctx.status;
   if (!rc && collisions) { /* SUMO would refuse it only after loading, as a SUMO failure (exit 1) */
     char *dir = btw_strdup(&ctx, collisions);

@@ -1,5 +1,6 @@
-/* sumo_capture.c — the program's capture of SUMO's text around an
- * in-process load (sumo_api.h btw_sumo_capture).
+/* sumo_capture.c — what the program decides about SUMO's process state: the
+ * capture of SUMO's text around an in-process load (sumo_api.h
+ * btw_sumo_capture), and the TraCI timeout from the environment.
  *
  * libsumo prints its errors on stdout and stderr.  The descriptors are the
  * program's, so the program, not the library, redirects them: begin()
@@ -9,7 +10,9 @@
  * libsumo simulation per process.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -54,3 +57,15 @@ static void capture_end(void *ud, char *text, size_t size) {
 }
 
 const btw_sumo_capture btw_app_sumo_capture = {.ud = NULL, .begin = capture_begin, .end = capture_end};
+
+int btw_app_traci_timeout(btw_ctx *ctx, double *out) {
+  *out = 0;
+  const char *v = getenv("BTW_TRACI_TIMEOUT_S");
+  if (!v || !*v) return 0;
+  char *end = NULL;
+  double s = strtod(v, &end);
+  if (end == v || *end || !isfinite(s) || s < 0.1 || s > 1e6)
+    return btw_fail(ctx, BTW_EINVAL, "BTW_TRACI_TIMEOUT_S = '%s': expected seconds in [0.1, 1e6]", v);
+  *out = s;
+  return 0;
+}

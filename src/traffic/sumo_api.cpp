@@ -41,6 +41,7 @@
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <sys/wait.h>
 #include <time.h>
 
@@ -104,6 +105,8 @@ struct btw_sumo {
   // After a failed call: what the SUMO process said and how it ended ("" in
   // process, or while it runs).
   virtual std::string diagnose() { return ""; }
+  // Called as every C entry point starts (the TraCI backend times its calls).
+  virtual void begin_call() {}
   virtual long server_pid() const { return -1; }
 };
 
@@ -404,6 +407,8 @@ static void recv_all(int fd, unsigned char *p, size_t n) {
   while (n > 0) {
     ssize_t r = ::recv(fd, p, n, 0);
     if (r < 0 && errno == EINTR) continue;
+    if (r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK))
+      throw std::runtime_error("TraCI receive: no answer (receive timeout)");
     if (r == 0) throw std::runtime_error("TraCI receive: SUMO closed the connection");
     if (r < 0) throw std::runtime_error(sys_error("TraCI receive"));
     p += r, n -= (size_t)r;
@@ -447,6 +452,9 @@ struct Backend : btw_sumo {
   bool connected = false;
   libsumo::SubscriptionResults results;  // the last step's, read once per step
   int conn_fd = -1;         // libtraci's socket, for batched commands (-1: none)
+  double timeout_s = BTW_TRACI_TIMEOUT_DEFAULT_S;  // SO_RCVTIMEO/SO_SNDTIMEO on conn_fd
+  double call_start = 0;    // monotonic time the current C call began
+  bool timed_out = false;   // SUMO stopped answering: no clean close
   std::vector<unsigned char> batch, reply;
 #endif
 
@@ -480,6 +488,15 @@ struct Backend : btw_sumo {
       S::Simulation::init(port, 0, "127.0.0.1", label);
       connected = true;
       conn_fd = connection_fd(port);
+      if (opt->traci_timeout_s > 0) timeout_s = opt->traci_timeout_s;
+      // libtraci waits in recv() for as long as SUMO is silent: bounded here
+      if (conn_fd < 0) throw std::runtime_error("cannot find libtraci's connection to set its timeout");
+      struct timeval tv;
+      tv.tv_sec = (time_t)timeout_s;
+      tv.tv_usec = (suseconds_t)((timeout_s - (double)tv.tv_sec) * 1e6);
+      if (setsockopt(conn_fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv) ||
+          setsockopt(conn_fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv))
+        throw std::runtime_error(sys_error("TraCI socket timeout"));
       S::Simulation::subscribe(std::vector<int>{libsumo::VAR_TIME, libsumo::VAR_DEPARTED_VEHICLES_IDS,
                                 libsumo::VAR_ARRIVED_VEHICLES_IDS,
                                 libsumo::VAR_COLLIDING_VEHICLES_NUMBER,
@@ -537,6 +554,9 @@ struct Backend : btw_sumo {
   void close() override {
 #ifdef BTW_SUMO_TRACI
     bool closed = false;
+    // a silent SUMO would not answer the close either: killed first, so
+    // libtraci's close fails at once and forgets the connection
+    if (timed_out) server.stop(0.0);
     if (connected) {
       connected = false;
       try {
@@ -556,9 +576,17 @@ struct Backend : btw_sumo {
 
 #ifdef BTW_SUMO_TRACI
   std::string diagnose() override {
+    if (call_start > 0 && now_s() - call_start >= 0.99 * timeout_s && !server.ended(0.0)) {
+      timed_out = true;
+      char b[64];
+      std::snprintf(b, sizeof b, "%g", timeout_s);
+      return std::string(" (SUMO did not answer for ") + b +
+             " s, the TraCI timeout (BTW_TRACI_TIMEOUT_S): it is paused or hung; btwsim stopped it)";
+    }
     std::string ended = server.report(2.0);
     return ended.empty() ? "" : " (" + ended + ")";
   }
+  void begin_call() override { call_start = now_s(); }
   long server_pid() const override { return server.pid(); }
 #endif
 
@@ -777,6 +805,7 @@ btw_sumo *create();
 // process ended and what it said).
 #define BTW_TRY(ctx, s, action, ...)                                                       \
   try {                                                                                    \
+    s->begin_call();                                                                       \
     __VA_ARGS__;                                                                           \
   } catch (const std::exception &e) {                                                      \
     return btw_fail(ctx, BTW_ESUMO, "SUMO: %s at t = %g s: %s%s", action, s->time, e.what(),  \

@@ -67,7 +67,15 @@ typedef struct btw_sumo_options {
   const char *collision_output; /* NULL or a file for --collision-output */
   const char *const *extra_args;/* NULL-terminated extra SUMO options, or NULL */
   const btw_sumo_capture *capture; /* NULL: none (the object keeps the pointer) */
+  double traci_timeout_s;       /* libtraci: longest wait for SUMO's answer [s]; 0: the default */
 } btw_sumo_options;
+
+/* A SUMO server that stops answering (paused: sumo-gui under SIGSTOP, or
+ * hung) ends the run after this long without an answer: the connection's
+ * receive timeout (SO_RCVTIMEO, set once libtraci is connected; SUMO's
+ * network loading before its first answer is not bounded), BTW_ESUMO
+ * naming the timeout, the server killed and reaped at once. */
+#define BTW_TRACI_TIMEOUT_DEFAULT_S 60.0
 
 /* Per-vehicle state of one step; arrays of `cap` entries owned by the caller
  * (btw_sumo_state_alloc). */

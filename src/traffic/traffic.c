@@ -533,6 +533,7 @@ int btw_traffic_create(btw_ctx *ctx, const btw_traffic_config *tc, btw_traffic *
   btw_sumo_options so = {.sumocfg = tc->sumocfg, .step_length_s = 1.0 / tc->substeps,
                          .use_traci = tc->use_traci, .gui = tc->gui, .verbose = tc->verbose,
                          .collision_output = tc->collision_output, .capture = tc->capture,
+                         .traci_timeout_s = tc->traci_timeout_s,
                          .extra_args = tc->boundary == BTW_BOUNDARY_OPEN ? extra : NULL};
   t->rng = btw_rng_create(ctx, "traffic/rule");
   t->rng_place = btw_rng_create(ctx, "traffic/placement");

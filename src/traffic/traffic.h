@@ -99,6 +99,7 @@ typedef struct btw_traffic_config {
   /* SUMO's text at an in-process load (sumo_api.h); NULL: not captured, the
    * library touches no file descriptor.  Borrowed: must outlive the traffic. */
   const btw_sumo_capture *capture;
+  double traci_timeout_s;   /* --traci/--gui: sumo_api.h; 0: BTW_TRACI_TIMEOUT_DEFAULT_S */
   struct {                  /* the <fundamental> sweep (periodic boundary) */
     double from, to;        /* occupancies, from <= to */
     long points, steps, warmup_steps; /* default: the run's warm-up; -1: 10 x cells */
