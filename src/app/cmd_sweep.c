@@ -1184,6 +1184,14 @@ int btw_cmd_sweep(int argc, char **argv) {
     btw_cli_free(&cli);
     return BTW_EXIT_USAGE;
   }
+  /* every case's study is loaded and validated before any runs: the XSD is
+   * compiled once for all of them (6 ms a load otherwise) */
+  btw_schema_cache *schemas = NULL;
+  if (btw_schema_cache_create(&ctx, &schemas)) {
+    btw_cli_free(&cli);
+    return btw_app_report(&ctx, "sweep");
+  }
+  ctx.schemas = schemas;
   int use_mpi = !no_mpi && !list && (force_mpi || under_mpi_launcher()), rank = 0, size = 1;
   if (use_mpi) {
     /* process-wide settings Open MPI reads at MPI_Init (the program's, DESIGN.md) */
@@ -1240,6 +1248,8 @@ int btw_cmd_sweep(int argc, char **argv) {
     sweep_free(&sw);
   }
   if (use_mpi) MPI_Finalize();
+  ctx.schemas = NULL;
+  btw_schema_cache_destroy(schemas);
   btw_cli_free(&cli);
   return code;
 }
