@@ -403,26 +403,43 @@ static int start_folder(btw_ctx *ctx, btw_outdir *od) {
   return rc;
 }
 
-int btw_outdir_open(btw_ctx *ctx, const char *final_path, const btw_provenance *prov, unsigned flags,
-                    btw_outdir **out) {
-  const int force = (flags & BTW_OUTDIR_FORCE) != 0;
+/* A folder object for DIR (trailing '/' and, for a resume, ".partial"
+ * dropped) with its own copy of the provenance; BTW_ENOMEM with nothing
+ * left allocated. */
+static int od_new(btw_ctx *ctx, const char *final_path, int strip_partial, const btw_provenance *prov,
+                  btw_outdir **out) {
   *out = NULL;
-  if (!final_path) final_path = "";
   btw_outdir *od = btw_calloc(ctx, 1, sizeof *od);
   if (!od) return ctx->status;
   od->failed_fd = -1;
-  od->final_path = btw_strdup(ctx, final_path);
-  if (od->final_path) strip_slashes(od->final_path);
+  od->final_path = btw_strdup(ctx, final_path ? final_path : "");
+  if (od->final_path) {
+    strip_slashes(od->final_path);
+    size_t n = strlen(od->final_path), k = strlen(".partial");
+    if (strip_partial && n > k && !strcmp(od->final_path + n - k, ".partial")) od->final_path[n - k] = '\0';
+  }
   od->partial_path = od->final_path ? btw_strdup_printf(ctx, "%s.partial", od->final_path) : NULL;
   od->config_copy = dup_or_null(ctx, prov->config_text);
   od->study_copy = dup_or_null(ctx, prov->study_file);
   od->command_copy = dup_or_null(ctx, prov->command);
   od->prov = (btw_provenance){od->command_copy, od->study_copy, od->config_copy, prov->seed};
-  int rc = 0;
   if (!od->final_path || !od->partial_path || (prov->config_text && !od->config_copy) ||
-      (prov->study_file && !od->study_copy) || (prov->command && !od->command_copy))
-    rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
-  if (!rc) rc = check_name(ctx, od->final_path);
+      (prov->study_file && !od->study_copy) || (prov->command && !od->command_copy)) {
+    free_od(od);
+    return btw_fail(ctx, BTW_ENOMEM, "out of memory");
+  }
+  *out = od;
+  return 0;
+}
+
+int btw_outdir_open(btw_ctx *ctx, const char *final_path, const btw_provenance *prov, unsigned flags,
+                    btw_outdir **out) {
+  const int force = (flags & BTW_OUTDIR_FORCE) != 0;
+  *out = NULL;
+  btw_outdir *od = NULL;
+  int rc = od_new(ctx, final_path, 0, prov, &od);
+  if (rc) return rc;
+  rc = check_name(ctx, od->final_path);
   /* an existing DIR is checked now (bad input, before any work) and replaced
    * at commit; an existing DIR.partial only if it is btwsim's */
   if (!rc) rc = remove_btwsim_folder(ctx, od->final_path, "output folder", BTW_EINVAL, 1, force);
@@ -658,24 +675,11 @@ void btw_outdir_release(btw_outdir *od) {
 
 int btw_outdir_resume(btw_ctx *ctx, const char *path, const btw_provenance *prov, btw_outdir **out) {
   *out = NULL;
-  btw_outdir *od = btw_calloc(ctx, 1, sizeof *od);
-  if (!od) return ctx->status;
-  od->failed_fd = -1;
-  od->final_path = btw_strdup(ctx, path ? path : "");
-  if (od->final_path) {
-    strip_slashes(od->final_path);
-    size_t n = strlen(od->final_path), k = strlen(".partial");
-    if (n > k && !strcmp(od->final_path + n - k, ".partial")) od->final_path[n - k] = '\0';
-  }
-  od->partial_path = od->final_path ? btw_strdup_printf(ctx, "%s.partial", od->final_path) : NULL;
-  od->config_copy = dup_or_null(ctx, prov->config_text);
-  od->study_copy = dup_or_null(ctx, prov->study_file);
-  od->command_copy = dup_or_null(ctx, prov->command);
-  od->prov = (btw_provenance){od->command_copy, od->study_copy, od->config_copy, prov->seed};
-  int rc = 0;
+  btw_outdir *od = NULL;
+  int rc = od_new(ctx, path, 1, prov, &od);
+  if (rc) return rc;
   struct stat st;
-  if (!od->final_path || !od->partial_path) rc = btw_fail(ctx, BTW_ENOMEM, "out of memory");
-  if (!rc) rc = check_name(ctx, od->final_path);
+  rc = check_name(ctx, od->final_path);
   if (!rc && lstat(od->final_path, &st) == 0)
     rc = btw_fail(ctx, BTW_EINVAL, "'%s' cannot be resumed: it is complete already", od->final_path);
   if (!rc && lstat(od->partial_path, &st) != 0)
