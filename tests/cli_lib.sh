@@ -58,3 +58,23 @@ short_ring_study() {
 </btwsim>
 XML
 }
+# open_short_road NAME VTYPE_ATTRS writes open_NAME.sumocfg: the short ring's
+# network as an open road fed by two lanes of sedan flows (1800 veh/h each),
+# with vtypes/classes.xml's minGap="0" replaced by VTYPE_ATTRS (e.g.
+# 'minGap="2.5" collisionMinGapFactor="1"', which the rule's cells do not
+# keep: SUMO then reports collisions) in classes_NAME.xml.
+open_short_road() {
+  local name=$1 attrs=$2
+  sed "s/minGap=\"0\"/$attrs/" "$SRC/vtypes/classes.xml" > "classes_$name.xml"
+  cat > "open_$name.rou.xml" <<XML
+<routes>
+  <route id="through" edges="approach_in bridge approach_out"/>
+  <flow id="sedan_slow" type="sedan" route="through" begin="0" end="1000" vehsPerHour="1800" departLane="0" departPos="7.5" departSpeed="max"/>
+  <flow id="sedan_fast" type="sedan" route="through" begin="0" end="1000" vehsPerHour="1800" departLane="1" departPos="7.5" departSpeed="max"/>
+</routes>
+XML
+  cat > "open_$name.sumocfg" <<XML
+<configuration><input><net-file value="$SRC/sumo_scenarios/short_ring/short_ring.net.xml"/>
+  <additional-files value="classes_$name.xml"/><route-files value="open_$name.rou.xml"/></input></configuration>
+XML
+}

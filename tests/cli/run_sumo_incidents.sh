@@ -10,18 +10,7 @@
 source "$(dirname "$0")/../cli_lib.sh"
 export OPENBLAS_NUM_THREADS=1
 mk() { # $1 = the vType attributes replacing minGap="0", $2 = the study
-  sed "s/minGap=\"0\"/$1/" "$SRC/vtypes/classes.xml" > "classes_$2.xml"
-  cat > "open_$2.rou.xml" <<XML
-<routes>
-  <route id="through" edges="approach_in bridge approach_out"/>
-  <flow id="sedan_slow" type="sedan" route="through" begin="0" end="1000" vehsPerHour="1800" departLane="0" departPos="7.5" departSpeed="max"/>
-  <flow id="sedan_fast" type="sedan" route="through" begin="0" end="1000" vehsPerHour="1800" departLane="1" departPos="7.5" departSpeed="max"/>
-</routes>
-XML
-  cat > "open_$2.sumocfg" <<XML
-<configuration><input><net-file value="$SRC/sumo_scenarios/short_ring/short_ring.net.xml"/>
-  <additional-files value="classes_$2.xml"/><route-files value="open_$2.rou.xml"/></input></configuration>
-XML
+  open_short_road "$2" "$1"
   cat > "$2.xml" <<XML
 <btwsim name="incidents" seed="4">
   <traffic sumocfg="open_$2.sumocfg" route="approach_in bridge approach_out" boundary="open" warmup="10" steps="60">

@@ -10,20 +10,9 @@
 #    line naming SUMO, the time and how it ended; DIR.partial/FAILED says so.
 source "$(dirname "$0")/../cli_lib.sh"
 export OPENBLAS_NUM_THREADS=1
-sed 's/minGap="0"/minGap="2.5" collisionMinGapFactor="1"/' "$SRC/vtypes/classes.xml" > classes.xml
-cat > open.rou.xml <<XML
-<routes>
-  <route id="through" edges="approach_in bridge approach_out"/>
-  <flow id="sedan_slow" type="sedan" route="through" begin="0" end="1000" vehsPerHour="1800" departLane="0" departPos="7.5" departSpeed="max"/>
-  <flow id="sedan_fast" type="sedan" route="through" begin="0" end="1000" vehsPerHour="1800" departLane="1" departPos="7.5" departSpeed="max"/>
-</routes>
-XML
-cat > open.sumocfg <<XML
-<configuration><input><net-file value="$SRC/sumo_scenarios/short_ring/short_ring.net.xml"/>
-  <additional-files value="classes.xml"/><route-files value="open.rou.xml"/></input></configuration>
-XML
+open_short_road jam 'minGap="2.5" collisionMinGapFactor="1"'
 cat > jam.xml <<XML
-<btwsim seed="4"><traffic sumocfg="open.sumocfg" route="approach_in bridge approach_out" boundary="open"
+<btwsim seed="4"><traffic sumocfg="open_jam.sumocfg" route="approach_in bridge approach_out" boundary="open"
   warmup="10" steps="60"><rule p="0.8"/><mix><class vtype="sedan" share="1"/></mix></traffic></btwsim>
 XML
 for backend in libsumo traci; do
