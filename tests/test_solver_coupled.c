@@ -16,8 +16,7 @@
  *    leaves after zone_after, its slot is reused by the next one; on a ring
  *    the zone wraps.
  *  - Two threads give the one-thread answer bit for bit.
- *  - A runaway (a wrench of 1e9 N from the load hook) is reported naming the
- *    vehicle, the DOF and the time.
+ * (A runaway naming the vehicle, the DOF and the time: test_solver_faults.c.)
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -416,50 +415,9 @@ static void test_zone_and_slots(void **state) {
   btw_bridge_destroy(b);
 }
 
-static int runaway(void *ud, int id, const btw_vehicle *model, double t, const btw_solver_kin *kin, double x_deck,
-                   double wrench[6]) {
-  (void)ud, (void)id, (void)model, (void)kin, (void)x_deck;
-  if (t > 0.5) wrench[2] = 1e9;
-  return 0;
-}
-
-static void test_divergence(void **state) {
-  (void)state;
-  btw_ctx ctx;
-  btw_ctx_init(&ctx);
-  btw_vtype_set set;
-  memset(&set, 0, sizeof set);
-  assert_int_equal(btw_vtypes_load(&ctx, VT_SHIPPED, &set), 0);
-  btw_vehicle *v = NULL;
-  assert_int_equal(btw_vehicle_create(&ctx, btw_vtype_find(&set, "sedan"), NULL, &v), 0);
-  btw_solver_params p;
-  btw_solver_params_default(&p);
-  p.n_lanes = 1;
-  p.dt = 0.01;
-  btw_solver_loads loads = {.vehicle = runaway};
-  btw_solver *s = NULL;
-  assert_int_equal(btw_solver_create(&ctx, &p, NULL, NULL, &loads, &s), 0);
-  btw_solver_input in = {.id = 42, .model = v, .kin = {.s = 0, .v = 20}};
-  assert_int_equal(btw_solver_start(&ctx, s, 0, 1, &in), 0);
-  int rc = 0;
-  for (long k = 1; k <= 200 && !rc; k++) {
-    in.kin.s = 20 * k * 0.01;
-    rc = btw_solver_step(&ctx, s, 1, &in);
-  }
-  printf("divergence: %s\n", ctx.message);
-  assert_int_equal(rc, BTW_ENUMERIC);
-  assert_non_null(strstr(ctx.message, "vehicle 42"));
-  assert_non_null(strstr(ctx.message, "mass.z"));
-  assert_non_null(strstr(ctx.message, "t = 0.5"));
-  btw_solver_destroy(s);
-  btw_vehicle_destroy(v);
-  btw_vtypes_clear(&set);
-}
-
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_fast_vs_dense), cmocka_unit_test(test_threads_identical),
                                      cmocka_unit_test(test_second_order),
-                                     cmocka_unit_test(test_energy), cmocka_unit_test(test_zone_and_slots),
-                                     cmocka_unit_test(test_divergence)};
+                                     cmocka_unit_test(test_energy), cmocka_unit_test(test_zone_and_slots)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,5 +1,6 @@
 /* test_solver_faults.c — numerical failure is found within one traffic
- * step (1 s) and named: a runaway load (displacement past the limit), a NaN
+ * step (1 s) and named: a runaway load (displacement past the limit: the
+ * vehicle, the DOF and the time), a NaN
  * load, and a vehicle lifted off the road on every wheel by a steady lift
  * only 30 % above its weight, which stays far below the displacement limit
  * for seconds and is caught by the contact check (airborne_limit_s, 1 s).
@@ -78,6 +79,8 @@ static void test_runaway_within_a_step(void **state) {
   assert_int_equal(run_fault(&f, 0, &t, msg, sizeof msg), BTW_ENUMERIC);
   assert_true(t > 0.5 && t <= 1.5); /* within one traffic step of the fault */
   assert_non_null(strstr(msg, "vehicle 7 (vType 'sedan') diverged"));
+  assert_non_null(strstr(msg, "mass.z")); /* the DOF that ran away */
+  assert_non_null(strstr(msg, "t = 0.5")); /* and when */
   assert_non_null(strstr(msg, "check the time step"));
 }
 
