@@ -1069,8 +1069,9 @@ int btw_cmd_run(int argc, char **argv) {
   double wall0 = btw_now_s();
   j.ckpt_last_start = wall0;
   if (!resume && !cli.input) {
+    rc = btw_cli_usage_error(&cli, "missing %s", "STUDY.xml or --resume DIR");
     btw_cli_free(&cli);
-    return btw_cli_usage_error(&cli, "missing %s", "STUDY.xml or --resume DIR");
+    return rc;
   }
   if (!rc && resume && cli.output)
     rc = btw_fail(&ctx, BTW_EINVAL, "--resume DIR names the output folder: leave out -o");
